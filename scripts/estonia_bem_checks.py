@@ -8,9 +8,12 @@ Prints (not a test; about 1 min on 2 cores):
 2. The 2-dof BEM of the test (heave, pitch about the CG, surge held) against a free-surge 3-dof BEM
    (surge, heave, pitch about the CG), and strip theory.
 3. Strip theory as shipped, with the Lewis-clamped stern sections (sigma below the admissible band) refitted with
-   the draught adjusted to keep beam and area, and with the bulb sections forward of the FP (no
-   waterline beam, no Lewis form) given an added mass of 0.5, 1 and 2 times their displaced mass;
-   and the ratio of the strip-theory wave loads |X3|, |X5| on the restrained hull to capytaine's.
+   the draught adjusted to keep beam and area, with the bulb sections forward of the FP (no
+   waterline beam, no Lewis form) given an added mass of 0.5, 1 and 2 times their displaced mass,
+   and with close-fit sections; and the ratio of the strip-theory wave loads |X3|, |X5| on the
+   restrained hull to capytaine's.
+4. The strip-theory equations of motion with one block (added mass, damping, exciting force)
+   replaced by capytaine's: which one closes the heave gap.
 
     OMP_NUM_THREADS=2 python scripts/estonia_bem_checks.py
 """
@@ -73,19 +76,43 @@ def strip_variants(hull, om):
         S.lewis_coefficients = orig
     sec = S.section_data(hull, warn=False)
     bulb = np.flatnonzero((~sec.ok) & (sec.area > 1e-6))
-    lhc = S.lewis_heave_coefficients
+    chc = S.conformal_heave_coefficients
     for c in (0.5, 1.0, 2.0):
-        def patched(a1, a3, ms, w, c=c, **kw):
-            out = lhc(a1, a3, ms, w, **kw)
+        def patched(coefs, ms, w, c=c, **kw):
+            out = chc(coefs, ms, w, **kw)
             a2 = out[0].copy()
             a2[bulb, :] = c * hull.rho * sec.area[bulb][:, None]
             return (a2,) + tuple(out[1:])
-        S.lewis_heave_coefficients = patched
+        S.conformal_heave_coefficients = patched
         try:
             rows.append((f"bulb sections ({bulb.size}): added mass {c:g} x displaced", S.raos(hull, om, 0.0, np.pi, warn=False)))
         finally:
-            S.lewis_heave_coefficients = lhc
+            S.conformal_heave_coefficients = chc
+    rows.append(("close-fit sections (8 map terms)", S.raos(hull, om, 0.0, np.pi, warn=False, sections="closefit")))
     return rows
+
+
+def swap_blocks(M, hull, lines, om, r):
+    """|heave| of the strip-theory equations of motion with one block replaced by capytaine's
+    (pitch bow up, about the CG): the added-mass matrix, the damping matrix, the exciting force."""
+    bem = M.bem_head_sea_raos(lines, om, hull.rho, hull.kyy, return_coefficients=True)
+    X, F, Ab, Bb = bem[0], bem[1], bem[4], bem[5]
+    Mm = np.diag([r.mass_kg, r.i55_kgm2])
+    C = np.array([[r.c33, r.c35], [r.c35, r.c55]])
+    out = []
+    for i, w in enumerate(om):
+        As = np.array([[r.a33[i], r.a35[i]], [r.a53[i], r.a55[i]]])
+        Bs = np.array([[r.b33[i], r.b35[i]], [r.b53[i], r.b55[i]]])
+        Fs = np.array([r.x3[i], r.x5[i]])
+
+        def heave(A, B, f):
+            return abs(np.linalg.solve(-w**2 * (Mm + A) - 1j * w * B + C, f)[0])
+        out.append({"strip": heave(As, Bs, Fs), "capytaine": abs(X[i, 0]),
+                    "A from capytaine": heave(Ab[i], Bs, Fs), "B from capytaine": heave(As, Bb[i], Fs),
+                    "X from capytaine": heave(As, Bs, F[i]), "A and B from capytaine": heave(Ab[i], Bb[i], Fs),
+                    "A33 ratio": As[0, 0] / Ab[i, 0, 0], "A55 ratio": As[1, 1] / Ab[i, 1, 1],
+                    "B33 ratio": Bs[0, 0] / Bb[i, 0, 0], "B55 ratio": Bs[1, 1] / Bb[i, 1, 1]})
+    return out
 
 
 def main(argv=None):
@@ -111,6 +138,11 @@ def main(argv=None):
     r = rows[0][1]
     print("\nwave loads on the restrained hull, strip / capytaine (1168 panels): "
           f"|X3| {np.round(np.abs(r.x3) / X_ref[:, 2], 3).tolist()}, |X5| {np.round(np.abs(r.x5) / X_ref[:, 3], 3).tolist()}")
+    print("\n4. which block of the strip-theory equations makes the heave gap: |heave| m/m with one block "
+          "taken from capytaine (Lewis sections)")
+    sw = swap_blocks(M, hull, lines, om, r)
+    for key in sw[0]:
+        print(f"  {key:26s} " + "  ".join(f"{d[key]:.3f}" for d in sw))
     return 0
 
 

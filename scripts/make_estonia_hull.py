@@ -302,13 +302,16 @@ def shipped_lines(folder=None) -> EstoniaLines:
                         VisorGeometry(**prov["visor_geometry"]))
 
 
-def bem_head_sea_raos(lines: EstoniaLines, omega, rho, kyy, nu=40, nz=24, lid=False, dofs=("Heave", "Pitch")):
+def bem_head_sea_raos(lines: EstoniaLines, omega, rho, kyy, nu=40, nz=24, lid=False, dofs=("Heave", "Pitch"),
+                      return_coefficients=False):
     """capytaine zero-speed head-sea RAOs of the hull, rotation about the CG, infinite depth.
 
     ``dofs``: ("Heave", "Pitch"), or with "Surge" for the free-surging ship. Mass rho * volume,
     pitch inertia mass * kyy**2. Returns (X, F, C, panels): the complex motions (n_omega, n_dofs)
     and exciting forces (Froude-Krylov + diffraction), pitch turned to bow up (capytaine's pitch is
-    about +y, bow down), the hydrostatic stiffness in capytaine's signs, and the panel count."""
+    about +y, bow down), the hydrostatic stiffness in capytaine's signs, and the panel count. With
+    ``return_coefficients`` also the added mass and damping matrices (n_omega, n_dofs, n_dofs) with
+    pitch bow up."""
     import capytaine as cpt
 
     body, mesh = capytaine_body(lines, nu=nu, nz=nz, lid=lid)
@@ -329,7 +332,7 @@ def bem_head_sea_raos(lines: EstoniaLines, omega, rho, kyy, nu=40, nz=24, lid=Fa
     mass = rho * mesh.volume
     Mm = np.diag([mass * kyy**2 if d == "Pitch" else mass for d in dofs])
     sign = np.array([-1.0 if d == "Pitch" else 1.0 for d in dofs])
-    X, F = [], []
+    X, F, AA, BB = [], [], [], []
     for w in omega:
         A = ds.added_mass.sel(omega=w).values
         B = ds.radiation_damping.sel(omega=w).values
@@ -337,6 +340,10 @@ def bem_head_sea_raos(lines: EstoniaLines, omega, rho, kyy, nu=40, nz=24, lid=Fa
         f = (ds.diffraction_force + ds.Froude_Krylov_force).sel(omega=w, wave_direction=np.pi).values
         X.append(sign * np.linalg.solve(-w**2 * (Mm + A) - 1j * w * B + C, f))
         F.append(sign * f)
+        AA.append(sign[:, None] * A * sign[None, :])
+        BB.append(sign[:, None] * B * sign[None, :])
+    if return_coefficients:
+        return np.array(X), np.array(F), C, mesh.nb_faces, np.array(AA), np.array(BB)
     return np.array(X), np.array(F), C, mesh.nb_faces
 
 

@@ -4,6 +4,7 @@
     python scripts/wigley_comparison.py                      # prints the full comparison table
     python scripts/wigley_comparison.py --write-offsets tests/data/wigley3.toml
     python scripts/wigley_comparison.py --bem [--bem-panels 100 18]   # + capytaine zero-speed A33, B33
+    python scripts/wigley_comparison.py --sections closefit [--bem]   # close-fit instead of Lewis sections
 
 Source of the data: /work/shared/validation/wigley_journee1992.json (J.M.J. Journee, "Experiments
 and calculations on four Wigley hullforms", TU Delft Ship Hydromechanics Lab., Report 0909, 1992),
@@ -48,8 +49,10 @@ def load_data():
     return json.loads(DATA.read_text())
 
 
-def compare(hull=None):
-    """All comparisons as a dict of name -> list of (key, experiment, strip theory)."""
+def compare(hull=None, sections="lewis"):
+    """All comparisons as a dict of name -> list of (key, experiment, strip theory).
+
+    ``sections``: the 2-D section shapes of strip theory, "lewis" or "closefit" (visor_mj.strip.raos)."""
     from visor_mj.hull import hydrostatics
     from visor_mj.strip import raos
 
@@ -63,23 +66,23 @@ def compare(hull=None):
     out = {}
     t = np.array(J["table_10_III_zero_speed_head_waves"])
     om = np.sqrt(2 * np.pi * G / (t[:, 0] * L))
-    r = raos(hull, om, 0.0, np.pi)
+    r = raos(hull, om, 0.0, np.pi, sections=sections)
     out["zero-speed heave z/zeta"] = list(zip(t[:, 0], t[:, 1], np.abs(r.heave)))
     out["zero-speed pitch theta L/(2 pi zeta)"] = list(zip(t[:, 0], t[:, 2], np.abs(r.pitch) * L / (2 * np.pi)))
     t = np.array(J["table_8_III_heave_head_waves_Fn0.3"])
     om = np.sqrt(2 * np.pi * G / (t[:, 0] * L))
-    r = raos(hull, om, V, np.pi)
+    r = raos(hull, om, V, np.pi, sections=sections)
     out["Fn 0.3 heave z/zeta"] = list(zip(t[:, 0], t[:, 1], np.abs(r.heave)))
     t = np.array(J["table_6_III_wave_loads_restrained_Fn0.3"])
     om = np.sqrt(2 * np.pi * G / (t[:, 0] * L))
-    r = raos(hull, om, V, np.pi)
+    r = raos(hull, om, V, np.pi, sections=sections)
     k = om**2 / G
     out["Fn 0.3 X3/(C33 zeta)"] = list(zip(t[:, 0], t[:, 1], np.abs(r.x3) / hs.c33))
     out["Fn 0.3 X5/(k C55 zeta)"] = list(zip(t[:, 0], t[:, 2], np.abs(r.x5) / (k * hs.c55)))
     t = np.array(J["table_2_III_forced_heave_Fn0.3"])
     we = t[:, 0] / np.sqrt(L / G)
     om = (-1 + np.sqrt(1 + 4 * V * we / G)) / (2 * V / G)  # head seas: omega_e = omega + omega^2 V / g
-    r = raos(hull, om, V, np.pi)
+    r = raos(hull, om, V, np.pi, sections=sections)
     out["Fn 0.3 A33/(rho vol)"] = list(zip(t[:, 0], t[:, 1], r.a33 / (rho * vol)))
     out["Fn 0.3 B33/(rho vol) sqrt(L/g)"] = list(zip(t[:, 0], t[:, 2], r.b33 / (rho * vol) * np.sqrt(L / G)))
     return out
@@ -165,7 +168,7 @@ def wigley_bem_wave_loads(lambda_over_l, nx=60, nz=12, L=3.0, rho=1000.0):
     return np.array(X)
 
 
-def bem_table(panels=(60, 12)):
+def bem_table(panels=(60, 12), sections="lewis"):
     """Print strip theory, capytaine and experiment A33, B33 at Journee's forced-heave frequencies."""
     from visor_mj.strip import raos
 
@@ -174,7 +177,7 @@ def bem_table(panels=(60, 12)):
     wp, a_exp, b_exp = tab[:, 0], tab[:, 1], tab[:, 2]
     hull = wigley_hull()
     L, vol = hull.lpp, J["hull"]["displacement_m3"]
-    r = raos(hull, wp * np.sqrt(G / L), 0.0, np.pi, warn=False)
+    r = raos(hull, wp * np.sqrt(G / L), 0.0, np.pi, warn=False, sections=sections)
     a_s = r.a33 / (hull.rho * vol)
     b_s = r.b33 / (hull.rho * vol) * np.sqrt(L / G)
     a_b, b_b, npan = wigley_bem_heave(wp, *panels)
@@ -187,7 +190,7 @@ def bem_table(panels=(60, 12)):
               f"{a_exp[k] / a_b[k]:8.3f} | {b_s[k]:8.3f} {b_b[k]:7.3f} {b_exp[k]:7.3f}")
     lol = np.array([1.0, 1.25, 1.5, 1.75, 2.0])
     Xb = wigley_bem_wave_loads(lol, *panels)
-    rw = raos(hull, np.sqrt(2 * np.pi * G / (lol * L)), 0.0, np.pi, warn=False)
+    rw = raos(hull, np.sqrt(2 * np.pi * G / (lol * L)), 0.0, np.pi, warn=False, sections=sections)
     print("\nZero-speed head-sea wave loads on the restrained hull: |X3| (N/m), |X5| (N m/m), strip / BEM")
     print(f"{'lam/L':>6s} {'X3_strip':>9s} {'X3_bem':>8s} {'ratio':>6s} | {'X5_strip':>9s} {'X5_bem':>8s} {'ratio':>6s}")
     for k in range(lol.size):
@@ -203,6 +206,8 @@ def main(argv=None):
                     help="also compare the heave A33, B33 with capytaine at zero speed (needs the bem extra)")
     ap.add_argument("--bem-panels", type=int, nargs=2, default=(60, 12), metavar=("NX", "NZ"),
                     help="capytaine panels along the length and down each side (default 60 12)")
+    ap.add_argument("--sections", choices=("lewis", "closefit"), default="lewis",
+                    help="2-D section shapes of strip theory: Lewis forms (default) or close-fit conformal maps")
     args = ap.parse_args(argv)
     if args.write_offsets:
         from visor_mj.hull import write_offsets
@@ -214,8 +219,9 @@ def main(argv=None):
         print(f"wrote {args.write_offsets}")
         return 0
     warnings.simplefilter("ignore")
-    res = compare()
-    print("Wigley III, strip theory (STF 1970, Lewis + Ursell-Tasai) vs Journee (1992) experiments")
+    res = compare(sections=args.sections)
+    label = "Lewis" if args.sections == "lewis" else "close-fit (8 terms)"
+    print(f"Wigley III, strip theory (STF 1970, {label} sections + Ursell-Tasai) vs Journee (1992) experiments")
     print(f"{'quantity':38s} {'key':>6s} {'exp':>7s} {'strip':>7s} {'err_%':>7s} {'gate':>6s} {'ok':>4s}")
     fails = 0
     for name, rows in res.items():
@@ -231,7 +237,7 @@ def main(argv=None):
     print(f"key: lambda/L for motions and wave loads, omega' = omega_e sqrt(L/g) for A33, B33. Gated points "
           f"outside tolerance: {fails}")
     if args.bem:
-        bem_table(tuple(args.bem_panels))
+        bem_table(tuple(args.bem_panels), sections=args.sections)
     return 0
 
 

@@ -139,8 +139,9 @@ def test_bem_hydrostatics_match(bem_vs_strip, hull):
 
 
 _HEAVE_MISS = pytest.mark.xfail(strict=True, reason=(
-    "known miss of the 20 % gate at lambda/Lpp = 1.0: strip heave 0.192 m/m vs capytaine 0.245 (-21.6 %); "
-    "strip A33 is 9 % below the 3-D value there"))
+    "known miss of the 20 % gate at lambda/Lpp = 1.0: strip heave 0.192 m/m vs capytaine 0.245 (-21.6 %; "
+    "close-fit sections -24.8 %); with capytaine's added-mass matrix in the strip equations the heave is "
+    "0.232: strip A55 / A33 are 0.79 / 0.92 of the 3-D values there (scripts/estonia_bem_checks.py)"))
 
 
 @pytest.mark.slow

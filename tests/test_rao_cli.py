@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parents[1]
 WIGLEY = ROOT / "tests" / "data" / "wigley3.toml"
 G = 9.80665
 KEYS = {"omega", "omega_e", "lambda_over_l", "heave_amp", "heave_phase_deg", "pitch_amp", "pitch_phase_deg",
-        "volume_m3", "lcb_m", "awp_m2"}
+        "volume_m3", "lcb_m", "awp_m2", "formulation", "sections"}  # issue 3's keys + the method used
 
 
 def run_json(capsys, *args):
@@ -27,6 +27,7 @@ def run_json(capsys, *args):
 def test_json_keys_and_values(capsys):
     d = run_json(capsys, "--froude", "0.3", "--heading", "180", "--lambda-over-l", "1.25", "1.5", "2.0")
     assert set(d) == KEYS
+    assert d["formulation"] == "stf" and d["sections"] == "lewis"   # the defaults
     lol = np.array(d["lambda_over_l"])
     np.testing.assert_allclose(lol, [1.25, 1.5, 2.0])
     om = np.array(d["omega"])

@@ -202,8 +202,9 @@ def test_wigley_fn03_b33(comparison):
 
 
 _A33_MISS = pytest.mark.xfail(strict=True, reason=(
-    "known miss of the 15 % gate at omega' = 3.34, 3.88, 4.45: strip -16.4 %, -15.5 %, -15.1 % "
-    "(Lewis/Ursell-Tasai strip theory under-predicts A33 at Fn 0.3 there)"))
+    "known miss of the 15 % gate with Lewis sections at omega' = 3.34, 3.88, 4.45: strip -16.4 %, -15.5 %, "
+    "-15.1 %; the Lewis form of the Wigley section is 5-8 % short in 2-D added mass (capytaine, "
+    "tests/test_closefit.py); with close-fit sections every point passes (-8.7 ... -12.1 %)"))
 
 
 @pytest.mark.parametrize("i", [0, 1, pytest.param(2, marks=_A33_MISS), pytest.param(3, marks=_A33_MISS),

@@ -13,11 +13,16 @@ The chain, all vectorised over sections x frequencies:
    3 pi/32 (2 - H0) < sigma < pi/32 (10 + H0 + 1/H0)   (H0 = b/d <= 1; 2 - 1/H0 for H0 > 1)
    (Journee & Massie 2001, *Offshore Hydromechanics*, §6.3), with a :class:`LewisWarning`.
    Degenerate sections (zero beam, draught or area: pointed ends) get zero coefficients.
+   Alternatively (``sections="closefit"``), **close-fit conformal maps**
+   x + i y = M_s (zeta + sum_n a_(2n-1) zeta^-(2n-1)) fitted to each station's offsets
+   (:func:`closefit_maps`; von Kerczek & Tuck 1969), which follow shapes a Lewis form cannot.
 2. **Ursell–Tasai multipoles** (:func:`lewis_heave_coefficients`): the heave radiation potential of a
    Lewis section is a pulsating free-surface source plus the wave-free multipoles
    e^{-2m alpha} cos 2m theta - K M_s [ e^{-(2m-1) alpha} sin(2m-1) theta/(2m-1)
         - a1 e^{-(2m+1) alpha} sin(2m+1) theta/(2m+1) - 3 a3 e^{-(2m+3) alpha} sin(2m+3) theta/(2m+3) ]
-   (Ursell 1949; Tasai 1959), fitted to the body condition on the stream function by least squares.
+   (Ursell 1949; Tasai 1959), fitted to the body condition on the stream function by least squares;
+   for N-term maps the bracket carries - sum_n (2n-1) a_(2n-1) e^{-(2m+2n-1) alpha} sin(2m+2n-1) theta/(2m+2n-1)
+   (:func:`conformal_heave_coefficients`).
    The source is Ursell's phi_c + i phi_s in closed form with the exponential integral E1.
    Added mass and damping per unit length come from the pressure integral.
 3. **Strip theory** (:func:`raos`): Salvesen, Tuck & Faltinsen (1970), "Ship motions and sea loads",
@@ -47,6 +52,14 @@ __all__ = [
     "lewis_coefficients",
     "lewis_contour",
     "lewis_heave_coefficients",
+    "conformal_contour",
+    "conformal_area",
+    "conformal_admissible",
+    "conformal_added_mass_infinite",
+    "conformal_heave_coefficients",
+    "closefit_map",
+    "closefit_maps",
+    "section_contour",
     "semicircle_heave_coefficients",
     "SectionData",
     "section_data",
@@ -124,6 +137,179 @@ def lewis_contour(a1, a3, ms, theta):
     return x, y
 
 
+def _odd(nc):
+    """The odd orders 1, 3, ..., 2 nc - 1 of the map terms a_1, a_3, ..."""
+    return 2 * np.arange(1, nc + 1) - 1
+
+
+def conformal_contour(coefs, ms, theta):
+    """Contour of the N-parameter map x + i y = M_s (zeta + sum_n a_(2n-1) zeta^-(2n-1)), |zeta| = 1.
+
+    ``coefs`` (..., N): a_1, a_3, ..., a_(2N-1) (Lewis: N = 2); ``ms`` (...) the scale M_s (m);
+    ``theta`` (n,). Returns lateral x and depth y (positive down), shape (..., n):
+    x = M_s (cos th + sum a_k cos k th),  y = M_s (sin th - sum a_k sin k th),  k = 2n - 1.
+    theta = 0 is the waterline, theta = pi/2 the keel on the centre plane.
+    """
+    c = np.asarray(coefs, dtype=float)
+    ms = np.asarray(ms, dtype=float)[..., None]
+    th = np.asarray(theta, dtype=float)
+    kth = _odd(c.shape[-1])[:, None] * th[None, :]            # (N, n)
+    x = ms * (np.cos(th) + np.einsum("...k,kn->...n", c, np.cos(kth)))
+    y = ms * (np.sin(th) - np.einsum("...k,kn->...n", c, np.sin(kth)))
+    return x, y
+
+
+def conformal_area(coefs, ms):
+    """Immersed area (m^2) of the mapped section, both sides: pi/2 M_s^2 (1 - sum k a_k^2), k = 2n - 1."""
+    c = np.asarray(coefs, dtype=float)
+    return np.pi / 2 * np.asarray(ms, dtype=float) ** 2 * (1 - np.sum(_odd(c.shape[-1]) * c**2, axis=-1))
+
+
+def conformal_added_mass_infinite(coefs, ms, rho=1000.0):
+    """Rigid-wall (omega -> infinity) heave added mass (kg/m) of a conformally mapped section,
+    rho pi/2 M_s^2 ((1 + a_1)^2 + sum_{n>=2} (2n-1) a_(2n-1)^2) (Landweber & de Macagno 1957;
+    Lewis 1929 for N = 2)."""
+    c = np.asarray(coefs, dtype=float)
+    k = _odd(c.shape[-1])
+    return rho * np.pi / 2 * np.asarray(ms, float) ** 2 * ((1 + c[..., 0]) ** 2 + np.sum(k[1:] * c[..., 1:] ** 2, axis=-1))
+
+
+def conformal_admissible(coefs):
+    """True where the map is one-to-one outside the unit circle: every root w of
+    w^N - sum_n (2n-1) a_(2n-1) w^(N-n) (the zeros of dz/dzeta, w = zeta^2) has |w| < 1."""
+    c = np.atleast_2d(np.asarray(coefs, dtype=float))
+    out = np.empty(c.shape[0], dtype=bool)
+    k = _odd(c.shape[-1])
+    for i, ci in enumerate(c):
+        r = np.roots(np.concatenate([[1.0], -k * ci]))
+        out[i] = bool(np.all(np.abs(r) < 1.0)) if r.size else True
+    return out.reshape(np.shape(coefs)[:-1])
+
+
+def _arc_resample(u, v, n):
+    """n points equally spaced in arc length along the polyline (u, v), and their arc-length fraction."""
+    seg = np.hypot(np.diff(u), np.diff(v))
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    t = np.linspace(0.0, s[-1], n)
+    return np.interp(t, s, u), np.interp(t, s, v), t / s[-1]
+
+
+def _map_basis(theta, nc):
+    """Columns of x and y in the map terms p = (M_s, M_s a_1, ..., M_s a_(2nc-1)): (..., P, nc + 1) each."""
+    k = np.concatenate([[1.0], _odd(nc)])
+    kth = theta[..., None] * k
+    sgn = np.concatenate([[1.0], -np.ones(nc)])
+    return np.cos(kth), sgn * np.sin(kth), k, sgn
+
+
+def _fit_maps_once(u, v, theta, nc):
+    """Least-squares map terms p (S, nc + 1) for points (u, v) (S, P) at theta (S, P), with the
+    half-breadth u(0) = b and the draught v(pi/2) = d held exactly (one KKT system per section)."""
+    Au, Av, _, _ = _map_basis(theta, nc)
+    ata = np.einsum("spi,spj->sij", Au, Au) + np.einsum("spi,spj->sij", Av, Av)
+    atb = np.einsum("spi,sp->si", Au, u) + np.einsum("spi,sp->si", Av, v)
+    n = nc + 1
+    Cm = np.vstack([np.ones(n), np.concatenate([[1.0], -((-1.0) ** np.arange(nc))])])  # u(0), v(pi/2)
+    kkt = np.zeros((u.shape[0], n + 2, n + 2))
+    kkt[:, :n, :n] = 2 * ata
+    kkt[:, :n, n:] = Cm.T
+    kkt[:, n:, :n] = Cm
+    rhs = np.concatenate([2 * atb, u[:, :1], v[:, -1:]], axis=1)
+    return np.linalg.solve(kkt, rhs[..., None])[..., 0][:, :n]
+
+
+def _project_maps(p, u, v, theta0, grid):
+    """theta (S, P) of the nearest contour point to each (u, v): a grid search (``theta0`` None) or
+    a warm start, then Newton on the tangency condition; the end points stay at 0 and pi/2."""
+    nc = p.shape[1] - 1
+    if theta0 is None:
+        cg, sg, _, _ = _map_basis(grid, nc)                      # (G, n)
+        xg, yg = p @ cg.T, p @ sg.T                               # (S, G)
+        d2 = (xg[:, None, :] - u[:, :, None]) ** 2 + (yg[:, None, :] - v[:, :, None]) ** 2
+        th = grid[np.argmin(d2, axis=2)]
+    else:
+        th = theta0.copy()
+    for _ in range(3):
+        c, sn, k, sgn = _map_basis(th, nc)                         # (S, P, n)
+        x, y = np.einsum("spi,si->sp", c, p), np.einsum("spi,si->sp", sn, p)
+        xp = np.einsum("spi,si->sp", -sn * sgn * k, p)
+        yp = np.einsum("spi,si->sp", c * sgn * k, p)
+        xpp = np.einsum("spi,si->sp", -c * k * k, p)
+        ypp = np.einsum("spi,si->sp", -sn * k * k, p)
+        f = (x - u) * xp + (y - v) * yp
+        fp = xp**2 + yp**2 + (x - u) * xpp + (y - v) * ypp
+        th = np.clip(th - f / np.where(np.abs(fp) > 1e-300, fp, 1.0), 0.0, np.pi / 2)
+    th[:, 0], th[:, -1] = 0.0, np.pi / 2
+    return th
+
+
+def closefit_maps(contours, n_terms=8, *, n_points=61, iterations=40):
+    """N-parameter close-fit conformal maps of sections (von Kerczek & Tuck 1969, J. Ship Res. 13(4);
+    N-parameter maps are also an option of SEAWAY, Journée & Adegeest 2003), all sections at once.
+    The fit here is our own alternating least squares, described below.
+
+    ``contours``: a sequence of (lateral, depth) arrays (m), each the section contour as a polyline
+    from the waterline (lateral = b, depth = 0) to the keel on the centre plane (lateral = 0,
+    depth = d). The map x + i y = M_s (zeta + sum_(n=1..N) a_(2n-1) zeta^-(2n-1)) keeps b and d
+    exactly and minimises the squared distance of the contour to ``n_points`` points equally spaced
+    along the polyline, alternating a linear least-squares fit of the terms with a projection of the
+    points onto the contour. Where the map with N terms is not one-to-one
+    (:func:`conformal_admissible`), that section is refitted with N - 1 terms, and so on down to 2.
+
+    Returns ``(coefs, ms, rms)``: (S, n_terms) terms a_1 ... a_(2N-1) padded with zeros, M_s (S,)
+    (m) and the rms distance of the points to the contour (S,) (m). Sections without an admissible
+    map get NaN coefficients, ms = 0 and rms NaN.
+    """
+    nt = int(n_terms)
+    S = len(contours)
+    res = [_arc_resample(np.asarray(u, float), np.asarray(v, float), int(n_points)) for u, v in contours]
+    coefs = np.full((S, nt), np.nan)
+    ms = np.zeros(S)
+    rms = np.full(S, np.nan)
+    if S == 0:
+        return coefs, ms, rms
+    uu = np.array([r[0] for r in res])
+    vv = np.array([r[1] for r in res])
+    frac = np.array([r[2] for r in res])
+    grid = np.linspace(0.0, np.pi / 2, 721)
+    todo = np.arange(S)
+    for nc in range(nt, 1, -1):
+        if todo.size == 0:
+            break
+        u, v = uu[todo], vv[todo]
+        th = frac[todo] * np.pi / 2
+        active = np.ones(todo.size, dtype=bool)   # a converged section is frozen: its fit does not
+        for it in range(int(iterations)):         # depend on the other sections of the batch
+            a = np.flatnonzero(active)
+            p = _fit_maps_once(u[a], v[a], th[a], nc)
+            th_new = _project_maps(p, u[a], v[a], None if it % 10 == 0 else th[a], grid)
+            conv = np.max(np.abs(th_new - th[a]), axis=1) < 1e-7
+            th[a] = th_new
+            active[a[conv]] = False
+            if not active.any():
+                break
+        p = _fit_maps_once(u, v, th, nc)
+        c = p[:, 1:] / np.where(p[:, :1] != 0, p[:, :1], 1.0)
+        good = (p[:, 0] > 0) & np.all(np.isfinite(p), axis=1) & conformal_admissible(c)
+        cb, sb, _, _ = _map_basis(th, nc)
+        err = np.sqrt(np.mean((np.einsum("spi,si->sp", cb, p) - u) ** 2 + (np.einsum("spi,si->sp", sb, p) - v) ** 2, axis=1))
+        idx = todo[good]
+        coefs[idx] = np.concatenate([c[good], np.zeros((idx.size, nt - nc))], axis=1)
+        ms[idx] = p[good, 0]
+        rms[idx] = err[good]
+        todo = todo[~good]
+    return coefs, ms, rms
+
+
+def closefit_map(lateral, depth, n_terms=8, *, n_points=61, iterations=40):
+    """:func:`closefit_maps` of one section: ``(coefs, ms, rms)`` with coefs (n_terms,), or
+    ``(None, 0.0, nan)`` when no admissible map with at least two terms was found."""
+    c, m, r = closefit_maps([(lateral, depth)], n_terms, n_points=n_points, iterations=iterations)
+    if not np.all(np.isfinite(c[0])):
+        return None, 0.0, float("nan")
+    return c[0], float(m[0]), float(r[0])
+
+
 # --------------------------------------------------------------------------------------------
 # Ursell–Tasai 2-D heave radiation
 # --------------------------------------------------------------------------------------------
@@ -145,19 +331,24 @@ def _exp_e1(u):
     return np.where(big, ser, out)
 
 
-def _ut_solve(a1, a3, ms, K, n_multipoles=10, n_points=None):
-    """Solve the heave radiation problem for a batch of Lewis sections (broadcast shapes).
+def _ut_solve(coefs, ms, K, n_multipoles=10, n_points=None):
+    """Solve the heave radiation problem for a batch of mapped sections.
 
-    Unit downward velocity, exp(-i omega t). Returns (theta (N,), phi (..., N) on the contour,
-    source strength A (...)) on the half contour 0 < theta < pi/2 (midpoint points).
+    ``coefs`` (..., N) the map coefficients a_1, a_3, ... (Lewis: N = 2), ``ms`` and ``K`` broadcast
+    against coefs[..., 0]. Unit downward velocity, exp(-i omega t). Returns (theta (P,), phi (..., P)
+    on the contour, source strength A (...), x, y (..., P)) on the half contour 0 < theta < pi/2
+    (midpoint points; P = 2 M + 12 + 2 (N - 2) for N > 2 terms, M multipoles).
     """
     M = int(n_multipoles)
-    N = int(n_points or 2 * M + 12)
-    a1, a3, ms, K = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a1, a3, ms, K)))
-    shape = a1.shape
-    a1, a3, ms, K = (v.reshape(-1, 1) for v in (a1, a3, ms, K))
+    coefs = np.asarray(coefs, dtype=float)
+    nc = coefs.shape[-1]
+    N = int(n_points or 2 * M + 12 + 2 * max(nc - 2, 0))
+    c0, ms, K = np.broadcast_arrays(coefs[..., 0], *(np.asarray(v, dtype=float) for v in (ms, K)))
+    shape = c0.shape
+    coefs = np.broadcast_to(coefs, shape + (nc,)).reshape(-1, nc)
+    ms, K = (v.reshape(-1, 1) for v in (ms, K))
     th = (np.arange(N) + 0.5) * (np.pi / 2) / N  # (N,)
-    x, y = lewis_contour(a1, a3, ms, th)  # lateral, depth (n, N)
+    x, y = conformal_contour(coefs, ms[:, 0], th)  # lateral, depth (n, N)
     # ---- wave source (Ursell 1949), x > 0 side, s = x - i y (analytic in s):
     # regular standing wave  phi_r = pi e^{-Ky} cos Kx           = Re F_r,  F_r = pi e^{-iKs}
     # singular source        phi_q = I(x,y) - pi e^{-Ky} sin K|x| = Re F_q,  F_q = e^{-iKs}(E1(-iKs) - i pi)
@@ -173,30 +364,28 @@ def _ut_solve(a1, a3, ms, K, n_multipoles=10, n_points=None):
         psi = -fr.imag + 1j * fq.imag
         return phi, psi
     phi_s, psi_s = src(np.maximum(x, 1e-12 * ms), y)
-    d = ms * (1 - a1 + a3)
+    kodd = _odd(nc)
+    d = ms * (1 - coefs @ ((-1.0) ** (np.arange(nc)))[:, None])  # keel depth M_s (1 - a1 + a3 - a5 ...)
     _, psi_keel = src(1e-12 * ms, d)
     psi_s = psi_s - psi_keel  # the stream function vanishes at the keel by symmetry
-    # ---- multipoles (n, N, M)
+    # ---- wave-free multipoles (n, N, M): Re/Im of zeta^-2m - i K M_s [zeta^-(2m-1)/(2m-1)
+    #      - sum_n (2n-1) a_(2n-1) zeta^-(2m+2n-1)/(2m+2n-1)] on |zeta| = 1 (free-surface condition
+    #      K phi + phi_y = 0 on theta = 0 for the map's dz/dzeta = M_s (1 - sum (2n-1) a_(2n-1) zeta^-2n))
     m = np.arange(1, M + 1)[None, None, :]
     t = th[None, :, None]
     km = (K * ms)[:, :, None]
-    A1 = a1[:, :, None]
-    A3 = a3[:, :, None]
-    phi_m = np.cos(2 * m * t) - km * (
-        np.sin((2 * m - 1) * t) / (2 * m - 1)
-        - A1 * np.sin((2 * m + 1) * t) / (2 * m + 1)
-        - 3 * A3 * np.sin((2 * m + 3) * t) / (2 * m + 3)
-    )
-    psi_m = -np.sin(2 * m * t) - km * (
-        np.cos((2 * m - 1) * t) / (2 * m - 1)
-        - A1 * np.cos((2 * m + 1) * t) / (2 * m + 1)
-        - 3 * A3 * np.cos((2 * m + 3) * t) / (2 * m + 3)
-    )
+    sin_sum = np.sin((2 * m - 1) * t) / (2 * m - 1)
+    cos_sum = np.cos((2 * m - 1) * t) / (2 * m - 1)
+    for j, kj in enumerate(kodd):
+        cj = kj * coefs[:, j][:, None, None]
+        sin_sum = sin_sum - cj * np.sin((2 * m + kj) * t) / (2 * m + kj)
+        cos_sum = cos_sum - cj * np.cos((2 * m + kj) * t) / (2 * m + kj)
+    phi_m = np.cos(2 * m * t) - km * sin_sum
+    psi_m = -np.sin(2 * m * t) - km * cos_sum
     # ---- least squares on the stream function: A psi_s + sum P_m psi_m = -v x  (v = 1, downward)
     scale = ms  # make the columns dimensionless
     Gm = np.concatenate([psi_s[:, :, None], psi_m.astype(complex)], axis=2)
     rhs = (-x / scale).astype(complex)
-    Gm = Gm / 1.0
     q, r = np.linalg.qr(Gm)
     coef = np.linalg.solve(r, np.einsum("nji,nj->ni", q.conj(), rhs)[..., None])[..., 0]
     coef = coef * scale[:, :1]
@@ -206,22 +395,27 @@ def _ut_solve(a1, a3, ms, K, n_multipoles=10, n_points=None):
     return th, phi.reshape(shape + (N,)), A.reshape(shape), x.reshape(shape + (N,)), y.reshape(shape + (N,))
 
 
-def lewis_heave_coefficients(a1, a3, ms, omega, *, rho=1000.0, g=G, n_multipoles=10, return_potential=False):
-    """2-D heave added mass a33 (kg/m) and damping b33 (kg/m/s) of Lewis sections (Ursell–Tasai).
+def conformal_heave_coefficients(coefs, ms, omega, *, rho=1000.0, g=G, n_multipoles=10, return_potential=False):
+    """2-D heave added mass a33 (kg/m) and damping b33 (kg/m/s) of conformally mapped sections
+    (Ursell 1949; Tasai 1959 for Lewis forms; the multipoles generalised to N map terms).
 
-    Arrays broadcast against each other. omega (rad/s) is the oscillation (encounter) frequency;
-    omega -> infinity gives the rigid-wall limit (rho pi R^2 / 2 for a semicircle).
-    With ``return_potential`` also returns (theta, phi_up, x, y): the radiation potential on the half
-    contour per unit **upward** velocity (m), with lateral x and depth y of the contour points.
+    ``coefs`` (..., N): a_1, a_3, ..., a_(2N-1) of the map (:func:`conformal_contour`); ``ms`` (m)
+    and ``omega`` (rad/s, the oscillation = encounter frequency) broadcast against coefs[..., 0].
+    Sections with ms <= 0 get zeros. omega -> infinity gives the rigid-wall limit
+    (:func:`conformal_added_mass_infinite`). With ``return_potential`` also returns
+    (theta, phi_up, x, y): the radiation potential on the half contour per unit **upward** velocity
+    (m), with lateral x and depth y of the contour points.
     """
-    omega = np.asarray(omega, dtype=float)
-    a1, a3, ms, omega = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a1, a3, ms, omega)))
+    coefs = np.asarray(coefs, dtype=float)
+    nc = coefs.shape[-1]
+    c0, ms, omega = np.broadcast_arrays(coefs[..., 0], *(np.asarray(v, dtype=float) for v in (ms, omega)))
+    shape = c0.shape
+    coefs = np.broadcast_to(coefs, shape + (nc,))
     ok = ms > 0
     K = omega**2 / g
-    shape = a1.shape
     okf = ok.ravel()
-    sel = [v.ravel()[okf] for v in (a1, a3, ms, K)]
-    th, phi_s, A_s, x_s, y_s = _ut_solve(*sel, n_multipoles=n_multipoles)
+    th, phi_s, A_s, x_s, y_s = _ut_solve(coefs.reshape(-1, nc)[okf], ms.ravel()[okf], K.ravel()[okf],
+                                         n_multipoles=n_multipoles)
     N = th.size
     phi = np.zeros((okf.size, N), dtype=complex)
     x = np.zeros((okf.size, N))
@@ -230,7 +424,7 @@ def lewis_heave_coefficients(a1, a3, ms, omega, *, rho=1000.0, g=G, n_multipoles
     phi, x, y = (v.reshape(shape + (N,)) for v in (phi, x, y))
     msu = np.where(ok, ms, 1.0)
     dth = (np.pi / 2) / N
-    xp = -msu[..., None] * ((1 + a1[..., None]) * np.sin(th) + 3 * a3[..., None] * np.sin(3 * th))
+    xp = _contour_derivatives(coefs, msu, th)[0]
     # force (downward) per unit downward velocity: F/v = 2 i w rho int_0^{pi/2} phi x' dth = i w a - b
     integ = 2 * np.sum(phi * xp, axis=-1) * dth
     a33 = rho * integ.real
@@ -240,6 +434,31 @@ def lewis_heave_coefficients(a1, a3, ms, omega, *, rho=1000.0, g=G, n_multipoles
     if return_potential:
         return a33, b33, (th, np.where(ok[..., None], -phi, 0.0), x, y)
     return a33, b33
+
+
+def _contour_derivatives(coefs, ms, th):
+    """dx/dtheta (lateral) and dy/dtheta (depth) of :func:`conformal_contour`, shape (..., n)."""
+    c = np.asarray(coefs, dtype=float)
+    k = _odd(c.shape[-1])
+    kth = k[:, None] * th[None, :]
+    ms = np.asarray(ms, dtype=float)[..., None]
+    xp = -ms * (np.sin(th) + np.einsum("...k,kn->...n", c * k, np.sin(kth)))
+    yp = ms * (np.cos(th) - np.einsum("...k,kn->...n", c * k, np.cos(kth)))
+    return xp, yp
+
+
+def lewis_heave_coefficients(a1, a3, ms, omega, *, rho=1000.0, g=G, n_multipoles=10, return_potential=False):
+    """2-D heave added mass a33 (kg/m) and damping b33 (kg/m/s) of Lewis sections (Ursell–Tasai).
+
+    Arrays broadcast against each other. omega (rad/s) is the oscillation (encounter) frequency;
+    omega -> infinity gives the rigid-wall limit (rho pi R^2 / 2 for a semicircle).
+    With ``return_potential`` also returns (theta, phi_up, x, y): the radiation potential on the half
+    contour per unit **upward** velocity (m), with lateral x and depth y of the contour points.
+    (:func:`conformal_heave_coefficients` with the two map terms a1, a3.)
+    """
+    a1, a3, ms, omega = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a1, a3, ms, omega)))
+    return conformal_heave_coefficients(np.stack([a1, a3], axis=-1), ms, omega, rho=rho, g=g,
+                                        n_multipoles=n_multipoles, return_potential=return_potential)
 
 
 def semicircle_heave_coefficients(radius, omega, *, rho=1000.0, g=G, n_multipoles=10):
@@ -254,7 +473,7 @@ def radiated_wave_damping(radius_or_ms, a1, a3, omega, *, rho=1000.0, g=G, n_mul
     An energy-flux check of :func:`lewis_heave_coefficients` (independent of the pressure integral).
     """
     a1, a3, ms, omega = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a1, a3, radius_or_ms, omega)))
-    _, _, A, _, _ = _ut_solve(a1, a3, ms, omega**2 / g, n_multipoles=n_multipoles)
+    _, _, A, _, _ = _ut_solve(np.stack([a1, a3], axis=-1), ms, omega**2 / g, n_multipoles=n_multipoles)
     return rho * omega * np.pi**2 * np.abs(A) ** 2
 
 
@@ -266,9 +485,11 @@ class SectionData:
     """Immersed section properties at the hull's stations (moving frame x, m from the CG station).
 
     Attributes: x (m), half_breadth b (m, at the local waterline), draught d (m, waterline to the
-    lowest point), area (m^2), a1, a3, ms (Lewis), ok (non-degenerate), zq, yq, wq: quadrature of the
-    exact immersed section for the Froude–Krylov integrals (depth below the waterline zq < 0, half
-    breadth yq, weight wq in m).
+    lowest point), area (m^2), coefs (nsec, N): the conformal-map terms a_1, a_3, ... of each section
+    (Lewis: N = 2), a1 and a3 (their first two), ms (the map scale M_s, m), ok (non-degenerate),
+    mapping ("lewis" or "closefit"), fit_rms (m; rms distance of the close-fit contour to the
+    offsets, NaN for Lewis), zq, yq, wq: quadrature of the exact immersed section for the
+    Froude–Krylov integrals (depth below the waterline zq < 0, half breadth yq, weight wq in m).
     """
 
     x: np.ndarray
@@ -282,26 +503,89 @@ class SectionData:
     zq: np.ndarray
     yq: np.ndarray
     wq: np.ndarray
+    coefs: np.ndarray | None = None
+    mapping: str = "lewis"
+    fit_rms: np.ndarray | None = None
+
+    def __post_init__(self):
+        if self.coefs is None:
+            self.coefs = np.stack([self.a1, self.a3], axis=-1)
+        if self.fit_rms is None:
+            self.fit_rms = np.full(self.x.shape, np.nan)
 
 
-def section_data(hull, *, warn=True, nq=24, lcg=None) -> SectionData:
-    """Lewis parameters and Froude–Krylov quadrature for every station of ``hull`` (visor_mj.hull.Hull)."""
+SECTION_MAPPINGS = ("lewis", "closefit")
+
+
+def section_contour(hull, i):
+    """The immersed contour of station ``i`` of ``hull`` as (lateral, depth) arrays (m), from the
+    waterline (b, 0) down to the keel on the centre plane (0, d): the offsets, piecewise linear in z."""
+    z, y = hull.z, hull.half_breadth[i]
+    t = float(hull.draught_at(hull.x[i : i + 1])[0])
+    zz = np.concatenate([z[z < t], [t]])
+    yy = np.interp(zz, z, y)
+    pos = np.nonzero(yy > 0)[0]
+    if pos.size == 0:
+        return np.zeros(1), np.zeros(1)
+    j0 = max(pos[0] - 1, 0)
+    zz, yy = zz[j0:], yy[j0:]
+    lat, dep = yy[::-1], t - zz[::-1]
+    if lat[-1] > 0:  # a flat bottom: close the contour on the centre plane
+        lat, dep = np.append(lat, 0.0), np.append(dep, dep[-1])
+    return lat, dep
+
+
+def section_data(hull, *, warn=True, nq=24, lcg=None, sections="lewis", n_terms=8) -> SectionData:
+    """Section maps and Froude–Krylov quadrature for every station of ``hull`` (visor_mj.hull.Hull).
+
+    ``sections="lewis"`` (default, as SCORES and VALC106): two-parameter Lewis forms from beam,
+    draught and area (:func:`lewis_coefficients`). ``sections="closefit"``: the ``n_terms``-parameter
+    close-fit map of each station's offsets (:func:`closefit_map`); a station where no admissible map
+    is found keeps its Lewis form (with a :class:`LewisWarning`).
+    """
     from .hull import section_properties
 
+    mapping = str(sections).strip().lower() if isinstance(sections, str) else None
+    if mapping not in SECTION_MAPPINGS:
+        raise VisorInputError(f"sections must be one of {SECTION_MAPPINGS}, got {sections!r}")
     sp = section_properties(hull, nq=nq)
-    a1, a3, ms, ok = lewis_coefficients(sp["half_breadth"], sp["draught"], sp["area"], warn=warn)
+    a1, a3, ms, ok = lewis_coefficients(sp["half_breadth"], sp["draught"], sp["area"],
+                                        warn=warn and mapping == "lewis")
+    coefs = np.stack([a1, a3], axis=-1)
+    rms = np.full(a1.shape, np.nan)
+    if mapping == "closefit":
+        nt = int(n_terms)
+        if not 2 <= nt <= 30:
+            raise VisorInputError(f"n_terms must be an integer in 2..30, got {n_terms!r}")
+        coefs = np.concatenate([coefs, np.zeros((a1.size, nt - 2))], axis=1)
+        idx = np.flatnonzero(ok)
+        c, m, r = closefit_maps([section_contour(hull, i) for i in idx], nt)
+        fit = np.all(np.isfinite(c), axis=1)
+        coefs[idx[fit]], ms[idx[fit]], rms[idx[fit]] = c[fit], m[fit], r[fit]
+        fallback = idx[~fit]
+        if fallback.size:
+            a1f, a3f, msf, _ = lewis_coefficients(sp["half_breadth"][fallback], sp["draught"][fallback],
+                                                  sp["area"][fallback], warn=False)
+            coefs[fallback, 0], coefs[fallback, 1], coefs[fallback, 2:] = a1f, a3f, 0.0
+            ms[fallback] = msf
+            if warn:
+                warnings.warn(f"close-fit sections: no admissible map for {len(fallback)} of {int(ok.sum())} "
+                              f"sections; their Lewis forms are used", LewisWarning, stacklevel=2)
     return SectionData(
         x=sp["x"] - (hull.lcg_m if lcg is None else lcg),
         half_breadth=sp["half_breadth"],
         draught=sp["draught"],
         area=sp["area"],
-        a1=a1,
-        a3=a3,
+        a1=coefs[:, 0].copy(),
+        a3=coefs[:, 1].copy(),
         ms=ms,
         ok=ok,
         zq=sp["zq"],
         yq=sp["yq"],
         wq=sp["wq"],
+        coefs=coefs,
+        mapping=mapping,
+        fit_rms=rms,
     )
 
 
@@ -372,7 +656,7 @@ FORMULATIONS = ("stf", "ordinary")
 
 
 def raos(hull, omega, speed_mps=0.0, heading_rad=math.pi, *, g=G, transom_terms=True,
-         n_multipoles=10, warn=True, formulation="stf") -> RAOResult:
+         n_multipoles=10, warn=True, formulation="stf", sections="lewis", n_terms=8) -> RAOResult:
     """Heave and pitch RAOs of ``hull`` in regular deep-water waves by linear strip theory.
 
     Two formulations of the forward-speed terms (VALC106 §2.3, §3.2); they share the Lewis /
@@ -405,6 +689,14 @@ def raos(hull, omega, speed_mps=0.0, heading_rad=math.pi, *, g=G, transom_terms=
         always included.
     formulation : "stf" | "ordinary"
         Speed terms and exciting force, see above and the Notes.
+    sections : "lewis" | "closefit"
+        The 2-D section shapes of the radiation and diffraction problems (the Froude–Krylov force
+        always uses the exact offsets). "lewis" (default): two-parameter Lewis forms, as SCORES
+        and VALC106. "closefit": an ``n_terms``-parameter conformal map fitted to each station's
+        offsets (:func:`closefit_map`), which follows bulbous, hollow or chined sections that a
+        Lewis form (beam, draught and area only) cannot.
+    n_terms : int
+        Map terms of the close-fit sections (2..30; default 8).
 
     Returns
     -------
@@ -474,22 +766,18 @@ def raos(hull, omega, speed_mps=0.0, heading_rad=math.pi, *, g=G, transom_terms=
     we = om - k * V * math.cos(mu)
     wabs = np.maximum(np.abs(we), 1e-3)  # following seas: |omega_e| for the 2-D problems
     hs = hydrostatics(hull)
-    sec = section_data(hull, warn=warn, lcg=hs.lcg_m)
+    sec = section_data(hull, warn=warn, lcg=hs.lcg_m, sections=sections, n_terms=n_terms)
     x = sec.x
     wx = _trapz_w(x)
     # ---- 2-D coefficients (nsec, nw)
-    a2, b2, (th, psi3, xc, yc) = lewis_heave_coefficients(
-        sec.a1[:, None], sec.a3[:, None], sec.ms[:, None], wabs[None, :], rho=rho, g=g,
+    a2, b2, (th, psi3, xc, yc) = conformal_heave_coefficients(
+        sec.coefs[:, None, :], sec.ms[:, None], wabs[None, :], rho=rho, g=g,
         n_multipoles=n_multipoles, return_potential=True,
     )
     # ---- diffraction (STF): h = i w_e rho phi_I0 k int_C psi3 e^{kz}[n3 cos(k y s) - n2 sin(k y s)] dl
     N = th.size
     dth = (np.pi / 2) / N
-    a1 = sec.a1[:, None, None]
-    a3 = sec.a3[:, None, None]
-    ms = sec.ms[:, None, None]
-    xp = -ms * ((1 + a1) * np.sin(th) + 3 * a3 * np.sin(3 * th))  # dx/dtheta (lateral)
-    yp = ms * ((1 - a1) * np.cos(th) - 3 * a3 * np.cos(3 * th))  # d(depth)/dtheta
+    xp, yp = _contour_derivatives(sec.coefs[:, None, :], sec.ms[:, None], th)  # dx/dtheta (lateral), d(depth)/dtheta
     kk = k[None, :, None]
     smu = math.sin(mu)
     ang = kk * xc * smu
@@ -596,7 +884,8 @@ def raos(hull, omega, speed_mps=0.0, heading_rad=math.pi, *, g=G, transom_terms=
         formulation=(("Salvesen-Tuck-Faltinsen (1970)" if form == "stf" else
                       "ordinary strip theory (Korvin-Kroukovsky & Jacobs 1957; Gerritsma & Beukelman 1967)")
                      + (" with transom terms" if transom_terms else "")),
-        meta={"n_sections": int(sec.ok.sum()), "n_multipoles": n_multipoles, "formulation": form},
+        meta={"n_sections": int(sec.ok.sum()), "n_multipoles": n_multipoles, "formulation": form,
+              "sections": sec.mapping, "n_terms": int(sec.coefs.shape[-1])},
     )
 
 

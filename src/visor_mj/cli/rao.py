@@ -20,7 +20,8 @@ def register(subparsers) -> None:
         help="heave and pitch RAOs of a hull from its offsets file",
         description=(
             "Heave (m/m) and pitch (rad/m, bow up) response amplitude operators by linear strip theory "
-            "(Salvesen-Tuck-Faltinsen 1970, Lewis sections, Ursell-Tasai multipoles; VALC106 §2.3, §3.2). "
+            "(Salvesen-Tuck-Faltinsen 1970 or ordinary strip theory; Lewis or close-fit sections; "
+            "Ursell-Tasai multipoles; VALC106 §2.3, §3.2). "
             "Phases are the phase lead relative to the wave crest at the CG's station (VALC106 eq. 4). "
             "lambda/L uses L = Lpp."
         ),
@@ -35,6 +36,14 @@ def register(subparsers) -> None:
     fr = p.add_mutually_exclusive_group(required=True)
     fr.add_argument("--lambda-over-l", type=float, nargs="+", metavar="R", help="wave length / Lpp values")
     fr.add_argument("--omega", type=float, nargs="+", metavar="W", help="wave frequencies, rad/s")
+    p.add_argument("--formulation", choices=("stf", "ordinary"), default="stf",
+                   help="speed terms: Salvesen-Tuck-Faltinsen 1970, or ordinary strip theory "
+                        "(Gerritsma & Beukelman 1967, as SCORES)")
+    p.add_argument("--sections", choices=("lewis", "closefit"), default="lewis",
+                   help="2-D section shapes: Lewis forms (beam, draught, area; as SCORES and VALC106) or "
+                        "close-fit conformal maps of the offsets")
+    p.add_argument("--terms", type=int, default=8, metavar="N",
+                   help="map terms of the close-fit sections (2..30)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     p.add_argument("--plot", metavar="FILE.png", help="save amplitude and phase plots to this file")
     p.set_defaults(func=run)
@@ -65,6 +74,8 @@ def run(args) -> int:
         speed = kn * KNOT
     if not math.isfinite(args.heading):
         raise VisorInputError(f"--heading must be finite, got {args.heading!r}")
+    if not 2 <= args.terms <= 30:
+        raise VisorInputError(f"--terms must be an integer in 2..30, got {args.terms}")
     if args.lambda_over_l is not None:
         lam = _finite_list("--lambda-over-l", args.lambda_over_l) * hull.lpp
         omega = np.sqrt(2 * np.pi * G / lam)
@@ -72,7 +83,8 @@ def run(args) -> int:
         omega = _finite_list("--omega", args.omega)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", LewisWarning)
-        r = raos(hull, omega, speed, math.radians(args.heading))
+        r = raos(hull, omega, speed, math.radians(args.heading), formulation=args.formulation,
+                 sections=args.sections, n_terms=args.terms)
     for w in caught:
         print(f"visor-mj: warning: {w.message}", file=sys.stderr)
     hs = hydrostatics(hull)
@@ -88,6 +100,8 @@ def run(args) -> int:
         "volume_m3": hs.volume_m3,
         "lcb_m": hs.lcb_m,
         "awp_m2": hs.awp_m2,
+        "formulation": r.meta["formulation"],
+        "sections": r.meta["sections"],
     }
     if args.plot:
         _plot(args.plot, hull.name, speed, args.heading, out)
@@ -95,7 +109,7 @@ def run(args) -> int:
         print(json.dumps(out))
         return 0
     print(f"{hull.name}: V = {speed:.3f} m/s ({speed / KNOT:.2f} kn, Fn {speed / math.sqrt(G * hull.lpp):.3f}), "
-          f"heading {args.heading:g} deg; {r.formulation}")
+          f"heading {args.heading:g} deg; {r.formulation}, {r.meta['sections']} sections")
     print(f"volume {hs.volume_m3:.4g} m3, LCB {hs.lcb_m:.4g} m from AP, Awp {hs.awp_m2:.4g} m2")
     print(f"{'omega_rad_s':>11} {'omega_e_rad_s':>13} {'lambda/L':>8} {'heave_m_m':>9} {'phase_deg':>9} "
           f"{'pitch_deg_m':>11} {'phase_deg':>9}")

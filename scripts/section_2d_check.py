@@ -1,0 +1,110 @@
+#!/usr/bin/env python
+"""2-D heave coefficients of a section: Lewis and close-fit maps against capytaine (3-D BEM).
+
+An independent check of visor_mj.strip's section hydrodynamics on a shape that a Lewis form does
+not follow exactly: the Wigley midship section y = b (1 - (z/d)^2), b = 0.15 m, d = 0.1875 m.
+capytaine solves two long prisms of that section (lengths L1 < L2, flat end caps); the difference
+(A(L2) - A(L1)) / (L2 - L1) removes the end effects and estimates the 2-D added mass and damping
+per unit length. Prints a table at K b = omega^2 b / g = 0.25, 0.5, 1.0 (about 2 min on 2 cores):
+
+    OMP_NUM_THREADS=2 python scripts/section_2d_check.py [--lengths 4 8] [--dx 0.05] [--nz 8]
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+import numpy as np
+
+G = 9.80665
+RHO = 1000.0
+B2, D = 0.15, 0.1875
+
+
+def prism(length, dx, nz):
+    """capytaine Heave body: the parabolic section extruded over ``length`` (m), closed ends."""
+    import capytaine as cpt
+
+    nx = max(int(round(length / dx)), 2)
+    xs = np.linspace(-length / 2, length / 2, nx + 1)
+    zs = -D * np.linspace(0.0, 1.0, nz + 1)
+    ys = B2 * (1 - (zs / D) ** 2)
+    verts, faces = [], []
+
+    def v(p):
+        verts.append(p)
+        return len(verts) - 1
+
+    for s in (1.0, -1.0):                       # the two sides
+        grid = [[v((x, s * ys[j] if j < nz else 0.0, zs[j])) for j in range(nz + 1)] for x in xs]
+        for i in range(nx):
+            for j in range(nz):
+                q = [grid[i][j], grid[i][j + 1], grid[i + 1][j + 1], grid[i + 1][j]]
+                faces.append(q[::-1] if s > 0 else q)
+    for x, sgn in ((xs[0], -1.0), (xs[-1], 1.0)):  # end caps, strips between the mirrored sides
+        for j in range(nz):
+            q = [v((x, ys[j], zs[j])), v((x, -ys[j], zs[j])), v((x, -ys[j + 1] if j + 1 < nz else 0.0, zs[j + 1])),
+                 v((x, ys[j + 1] if j + 1 < nz else 0.0, zs[j + 1]))]
+            faces.append(q[::-1] if sgn > 0 else q)
+    cpt.set_logging("ERROR")
+    mesh = cpt.Mesh(np.array(verts), np.array(faces)).merged()
+    vol = float(np.sum(mesh.faces_centers[:, 2] * mesh.faces_normals[:, 2] * mesh.faces_areas))  # closed by z = 0
+    if not np.isclose(vol, 4 / 3 * B2 * D * length, rtol=0.02):
+        raise RuntimeError(f"prism mesh volume {vol:.5f} m3: normals or closure wrong")
+    lid = mesh.generate_lid(z=-0.01 * D)
+    return cpt.FloatingBody(mesh=mesh, lid_mesh=lid, dofs=cpt.rigid_body_dofs(rotation_center=(0, 0, 0))
+                            ).with_only_dofs(["Heave"]), mesh.nb_faces
+
+
+def bem_heave(length, omega, dx, nz):
+    import capytaine as cpt
+
+    body, npan = prism(length, dx, nz)
+    pbs = [cpt.RadiationProblem(body=body, radiating_dof="Heave", omega=w, rho=RHO, g=G) for w in omega]
+    res = cpt.BEMSolver().solve_all(pbs, progress_bar=False)
+    ds = cpt.assemble_dataset(res)
+    return (ds.added_mass.sel(radiating_dof="Heave", influenced_dof="Heave").values,
+            ds.radiation_damping.sel(radiating_dof="Heave", influenced_dof="Heave").values, npan)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--lengths", type=float, nargs=2, default=(4.0, 8.0), metavar=("L1", "L2"),
+                    help="prism lengths, m (default 4 8)")
+    ap.add_argument("--dx", type=float, default=0.05, help="panel length along the prism, m (default 0.05)")
+    ap.add_argument("--nz", type=int, default=8, help="panels down each side (default 8)")
+    args = ap.parse_args(argv)
+    if not args.lengths[1] > args.lengths[0] > 0:
+        ap.error("--lengths needs 0 < L1 < L2")
+    from visor_mj.strip import closefit_map, conformal_heave_coefficients, lewis_coefficients, lewis_heave_coefficients
+
+    kb = np.array([0.25, 0.5, 1.0])
+    om = np.sqrt(kb * G / B2)
+    t0 = time.perf_counter()
+    a1_, b1_, n1 = bem_heave(args.lengths[0], om, args.dx, args.nz)
+    a2_, b2_, n2 = bem_heave(args.lengths[1], om, args.dx, args.nz)
+    dl = args.lengths[1] - args.lengths[0]
+    a_bem, b_bem = (a2_ - a1_) / dl, (b2_ - b1_) / dl
+    a1, a3, ms, _ = lewis_coefficients(B2, D, 2 * B2 * D * 2 / 3)
+    a_l, b_l = lewis_heave_coefficients(a1, a3, ms, om, rho=RHO)
+    z = np.linspace(0.0, D, 60)
+    c, m, rms = closefit_map(B2 * (1 - (z / D) ** 2), z, 8)
+    a_c, b_c = conformal_heave_coefficients(c, m, om, rho=RHO)
+    area = 4 / 3 * B2 * D
+    print(f"Wigley midship section b = {B2} m, d = {D} m: heave a33 / (rho A), b33 / (rho A) sqrt(b/g)")
+    print(f"capytaine prisms {args.lengths[0]:g} and {args.lengths[1]:g} m ({n1} and {n2} panels), "
+          f"difference per metre; close-fit 8 terms, rms {rms / B2:.1e} b ({time.perf_counter() - t0:.0f} s)")
+    print(f"{'Kb':>5s} {'a_bem':>7s} {'a_lewis':>8s} {'err%':>6s} {'a_cfit':>7s} {'err%':>6s} | "
+          f"{'b_bem':>7s} {'b_lewis':>8s} {'err%':>6s} {'b_cfit':>7s} {'err%':>6s}")
+    s = np.sqrt(B2 / G)
+    for i in range(kb.size):
+        ab, al, ac = (v[i] / (RHO * area) for v in (a_bem, a_l, a_c))
+        bb, bl, bc = (v[i] / (RHO * area) * s for v in (b_bem, b_l, b_c))
+        print(f"{kb[i]:5.2f} {ab:7.4f} {al:8.4f} {100 * (al / ab - 1):+6.1f} {ac:7.4f} {100 * (ac / ab - 1):+6.1f} | "
+              f"{bb:7.4f} {bl:8.4f} {100 * (bl / bb - 1):+6.1f} {bc:7.4f} {100 * (bc / bb - 1):+6.1f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
