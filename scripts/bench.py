@@ -11,8 +11,9 @@ the same outputs (every channel, per-encounter peaks):
 
 Then the wall time of one 36 h base case (6 × 6 h at dt = 0.01 s, fast path), and the change of
 the 1e-4 F_Z level (log-linear tail fit over the 36 h) when dt is halved, when the components go
-from 20 to 40, and when the steady-force coefficient changes by ±30 %; plus the share of F_st in
-F_Z at the encounters near the 1e-3 level.
+from 20 to 40, when the steady-force coefficient changes by ±30 %, and when the ship motions use
+close-fit sections or the ordinary strip theory; plus the share of F_st in F_Z at the encounters
+near the 1e-3 level.
 
     OMP_NUM_THREADS=1 python scripts/bench.py            # full (several minutes)
     OMP_NUM_THREADS=1 python scripts/bench.py --quick    # timings only
@@ -163,6 +164,8 @@ def main():
     from visor_mj.visor import load_tables
     s_top = Simulator(sc, steady=L.SteadyForceModel.calibrated(load_tables(), draught_m=None))
     out.append(("F_st: 100 t at the visor top (C 0.222), not at 12 m", case_levels(s_top, hours=h)[1]))
+    out.append(("ship motions: close-fit sections", case_levels(Simulator(sc.with_(ship={"sections": "closefit"})), hours=h)[1]))
+    out.append(("ship motions: ordinary strip theory", case_levels(Simulator(sc.with_(ship={"strip_formulation": "ordinary"})), hours=h)[1]))
     print(f"\n| change ({6 * h:g} h per case) | F_Z 1e-3 kN | F_Z 1e-4 kN | change of 1e-4 |\n|---|---:|---:|---:|")
     print(f"| base | {base[0]:.0f} | {base[1]:.0f} | - |")
     for name, l2 in out:

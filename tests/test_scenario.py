@@ -65,6 +65,8 @@ def test_default_bow_wave_from_speed_table():
     ("[run]\nmethod = 'slow'\n", "run.method"),
     ("[run]\nruns = 7\n", "seeds"),
     ("[run]\ndt = 0.5\n", "run.dt"),
+    ("[ship]\nsections = 'frank'\n", "ship.sections"),
+    ("[ship]\nstrip_formulation = 'scores'\n", "ship.strip_formulation"),
     ("[visor]\nlock_capacity_kN = { bow = 1 }\n", "bow"),
     ("[visor]\nlock_capacity_kN = { atlantic = -1 }\n", "atlantic"),
     ("[visor]\ntables = 'nope.csv'\n", "visor.tables"),

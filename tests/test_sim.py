@@ -483,3 +483,22 @@ def test_locked_variant_equals_the_hinged_model_with_its_lock_equality(base):
         b = s_l[0, :, sim._sa_locked[name][0] + j]
         assert np.max(np.abs(a - b)) < 3e-4 * np.max(np.abs(a))
     assert np.max(np.abs(s_h[0, :, sim._sa["opening_angle"][0]])) < 1e-6   # the equality holds θ ≈ 0
+
+
+@pytest.mark.parametrize("ship", [{"sections": "closefit"}, {"strip_formulation": "ordinary"}])
+def test_scenario_strip_options_reach_the_ship_motions(ship):
+    """[ship] sections / strip_formulation select the strip theory of the run's heave and pitch."""
+    from visor_mj.hull import load_offsets
+    from visor_mj.strip import raos
+
+    sc = default_scenario().with_(ship=ship)
+    sim = Simulator(sc)
+    comps = sim.components(0)
+    r3, r5 = sim._transfer(comps.omega)
+    hull = load_offsets(ESTONIA_DIR / "estonia.toml")
+    ref = raos(hull, comps.omega, sc.speed_mps, sc.heading_rad, warn=False,
+               sections=ship.get("sections", "lewis"), formulation=ship.get("strip_formulation", "stf"))
+    np.testing.assert_allclose(r3, ref.heave, rtol=1e-12)
+    np.testing.assert_allclose(r5, ref.pitch, rtol=1e-12)
+    base = raos(hull, comps.omega, sc.speed_mps, sc.heading_rad, warn=False)
+    assert not np.allclose(r3, base.heave, rtol=1e-4)           # a different model, not the default

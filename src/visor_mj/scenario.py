@@ -15,6 +15,8 @@ Schema (all keys optional; defaults = the VALC106 base case, :func:`default_scen
     heading_deg = 180.0       # 180 head seas, 150 bow seas
     bow_wave_m = 1.0          # optional; default from models/estonia/bow_wave.csv (Table 4.1)
     trim_correction_m = 0.33  # VALC106 §5, added to the bow wave
+    strip_formulation = "stf" # ship motions: "stf" (Salvesen-Tuck-Faltinsen 1970) | "ordinary" (as SCORES)
+    sections = "lewis"        # strip-theory sections: "lewis" (as SCORES/VALC106) | "closefit" (8-term maps)
     [run]
     hours = 6.0               # per run
     runs = 6
@@ -86,6 +88,8 @@ class ShipConfig:
     heading_deg: float = 180.0
     bow_wave_m: float | None = None
     trim_correction_m: float = 0.33
+    strip_formulation: str = "stf"
+    sections: str = "lewis"
 
 
 @dataclass(frozen=True)
@@ -238,6 +242,10 @@ def _validate(sc: Scenario) -> Scenario:
     if sh.bow_wave_m is not None:
         require_positive("ship.bow_wave_m", sh.bow_wave_m, allow_zero=True)
     require_finite("ship.trim_correction_m", sh.trim_correction_m)
+    if sh.strip_formulation not in ("stf", "ordinary"):
+        raise VisorInputError(f"ship.strip_formulation must be 'stf' or 'ordinary', got {sh.strip_formulation!r}")
+    if sh.sections not in ("lewis", "closefit"):
+        raise VisorInputError(f"ship.sections must be 'lewis' or 'closefit', got {sh.sections!r}")
     r = sc.run
     require_positive("run.hours", r.hours)
     require_positive("run.dt", r.dt)

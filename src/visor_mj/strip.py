@@ -689,12 +689,14 @@ def raos(hull, omega, speed_mps=0.0, heading_rad=math.pi, *, g=G, transom_terms=
         always included.
     formulation : "stf" | "ordinary"
         Speed terms and exciting force, see above and the Notes.
-    sections : "lewis" | "closefit"
+    sections : "lewis" | "closefit" | SectionData
         The 2-D section shapes of the radiation and diffraction problems (the Froude–Krylov force
         always uses the exact offsets). "lewis" (default): two-parameter Lewis forms, as SCORES
         and VALC106. "closefit": an ``n_terms``-parameter conformal map fitted to each station's
         offsets (:func:`closefit_map`), which follows bulbous, hollow or chined sections that a
-        Lewis form (beam, draught and area only) cannot.
+        Lewis form (beam, draught and area only) cannot. A :class:`SectionData` from
+        :func:`section_data` (with ``lcg=hydrostatics(hull).lcg_m``) is used as it is, which saves
+        the fit on repeated calls.
     n_terms : int
         Map terms of the close-fit sections (2..30; default 8).
 
@@ -766,7 +768,13 @@ def raos(hull, omega, speed_mps=0.0, heading_rad=math.pi, *, g=G, transom_terms=
     we = om - k * V * math.cos(mu)
     wabs = np.maximum(np.abs(we), 1e-3)  # following seas: |omega_e| for the 2-D problems
     hs = hydrostatics(hull)
-    sec = section_data(hull, warn=warn, lcg=hs.lcg_m, sections=sections, n_terms=n_terms)
+    if isinstance(sections, SectionData):
+        sec = sections
+        if sec.x.shape != hull.x.shape or not np.allclose(sec.x, hull.x - hs.lcg_m):
+            raise VisorInputError("sections: this SectionData belongs to another hull or LCG "
+                                  "(make it with section_data(hull, lcg=hydrostatics(hull).lcg_m))")
+    else:
+        sec = section_data(hull, warn=warn, lcg=hs.lcg_m, sections=sections, n_terms=n_terms)
     x = sec.x
     wx = _trapz_w(x)
     # ---- 2-D coefficients (nsec, nw)

@@ -306,8 +306,14 @@ class Simulator:
         from ..paths import ESTONIA_DIR
         from ..strip import raos
         if getattr(self, "_hull", None) is None:
+            from ..hull import hydrostatics
+            from ..strip import section_data
             self._hull = load_offsets(ESTONIA_DIR / "estonia.toml")
-        r = raos(self._hull, omega, self.speed, self.mu, warn=False)
+            sh = self.sc.ship          # the section maps once per Simulator (close-fit takes ~1 s)
+            self._sections = section_data(self._hull, warn=False, lcg=hydrostatics(self._hull).lcg_m,
+                                          sections=sh.sections)
+        r = raos(self._hull, omega, self.speed, self.mu, warn=False, sections=self._sections,
+                 formulation=self.sc.ship.strip_formulation)
         return r.heave, r.pitch
 
     def coefficients(self, comps):
