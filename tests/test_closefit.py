@@ -271,3 +271,16 @@ def test_wigley_closefit_a33_approaches_3d_bem():
     gap = np.abs(1 - a_strip / a_bem)
     assert np.all(np.diff(gap) < 0)
     assert gap[-1] < 0.04
+
+
+@pytest.mark.parametrize("lat, dep, word", [
+    ([0.15, 0.0], [0.0], "one length"),
+    ([0.15, np.nan, 0.0], [0.0, 0.1, 0.2], "finite"),
+    ([0.0, 0.1, 0.0], [0.0, 0.1, 0.2], "waterline"),        # no beam at the waterline
+    ([0.15, 0.1, 0.05], [0.0, 0.1, 0.2], "centre plane"),   # does not reach the centre plane
+    ([0.15, -0.1, 0.0], [0.0, 0.1, 0.2], ">= 0"),
+])
+def test_closefit_bad_contour_is_a_one_line_error(lat, dep, word):
+    with pytest.raises(VisorInputError, match=word) as exc:
+        closefit_map(np.array(lat), np.array(dep), 4)
+    assert "\n" not in str(exc.value)

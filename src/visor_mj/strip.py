@@ -215,7 +215,11 @@ def _fit_maps_once(u, v, theta, nc):
     kkt[:, :n, n:] = Cm.T
     kkt[:, n:, :n] = Cm
     rhs = np.concatenate([2 * atb, u[:, :1], v[:, -1:]], axis=1)
-    return np.linalg.solve(kkt, rhs[..., None])[..., 0][:, :n]
+    try:
+        sol = np.linalg.solve(kkt, rhs[..., None])[..., 0]
+    except np.linalg.LinAlgError:          # a rank-deficient section (points bunched in theta)
+        sol = np.einsum("sij,sj->si", np.linalg.pinv(kkt), rhs)
+    return sol[:, :n]
 
 
 def _project_maps(p, u, v, theta0, grid):
@@ -261,8 +265,24 @@ def closefit_maps(contours, n_terms=8, *, n_points=61, iterations=40):
     map get NaN coefficients, ms = 0 and rms NaN.
     """
     nt = int(n_terms)
+    if not 2 <= nt <= 30:
+        raise VisorInputError(f"n_terms must be an integer in 2..30, got {n_terms!r}")
+    if int(n_points) < 2 * nt + 4:
+        raise VisorInputError(f"n_points must be >= 2 n_terms + 4 = {2 * nt + 4}, got {n_points!r}")
     S = len(contours)
-    res = [_arc_resample(np.asarray(u, float), np.asarray(v, float), int(n_points)) for u, v in contours]
+    res = []
+    for i, (u, v) in enumerate(contours):
+        u, v = np.asarray(u, dtype=float), np.asarray(v, dtype=float)
+        if u.ndim != 1 or u.shape != v.shape or u.size < 2 or not (np.all(np.isfinite(u)) and np.all(np.isfinite(v))):
+            raise VisorInputError(f"section {i}: lateral and depth must be finite 1-D arrays of one length >= 2")
+        tol = 1e-9 * max(float(np.max(np.abs(u))), float(np.max(np.abs(v))), 1e-300)
+        if (np.any(u < -tol) or np.any(v < -tol) or not (u[0] > tol and abs(v[0]) <= tol
+                                                          and abs(u[-1]) <= tol and v[-1] > tol)):
+            raise VisorInputError(f"section {i}: the contour must run from the waterline (b > 0, depth 0) to "
+                                  f"the keel on the centre plane (0, d > 0), with lateral and depth >= 0")
+        u, v = np.clip(u, 0.0, None), np.clip(v, 0.0, None)
+        u[-1], v[0] = 0.0, 0.0
+        res.append(_arc_resample(u, v, int(n_points)))
     coefs = np.full((S, nt), np.nan)
     ms = np.zeros(S)
     rms = np.full(S, np.nan)
