@@ -5,7 +5,8 @@ An independent check of visor_mj.strip's section hydrodynamics on a shape that a
 not follow exactly: the Wigley midship section y = b (1 - (z/d)^2), b = 0.15 m, d = 0.1875 m.
 capytaine solves two long prisms of that section (lengths L1 < L2, flat end caps); the difference
 (A(L2) - A(L1)) / (L2 - L1) removes the end effects and estimates the 2-D added mass and damping
-per unit length. Prints a table at K b = omega^2 b / g = 0.25, 0.5, 1.0 (about 2 min on 2 cores):
+per unit length. Prints a table at K b = omega^2 b / g = 0.25, 0.5, 1.0 (30 s on 2 cores with the
+defaults; about 3 min with --dx 0.035 --nz 14, the mesh of tests/data/wigley_midship_section_capytaine.json):
 
     OMP_NUM_THREADS=2 python scripts/section_2d_check.py [--lengths 4 8] [--dx 0.05] [--nz 8]
 """
@@ -46,12 +47,14 @@ def prism(length, dx, nz):
         for j in range(nz):
             q = [v((x, ys[j], zs[j])), v((x, -ys[j], zs[j])), v((x, -ys[j + 1] if j + 1 < nz else 0.0, zs[j + 1])),
                  v((x, ys[j + 1] if j + 1 < nz else 0.0, zs[j + 1]))]
-            faces.append(q[::-1] if sgn > 0 else q)
+            faces.append(q if sgn > 0 else q[::-1])
     cpt.set_logging("ERROR")
     mesh = cpt.Mesh(np.array(verts), np.array(faces)).merged()
-    vol = float(np.sum(mesh.faces_centers[:, 2] * mesh.faces_normals[:, 2] * mesh.faces_areas))  # closed by z = 0
-    if not np.isclose(vol, 4 / 3 * B2 * D * length, rtol=0.02):
-        raise RuntimeError(f"prism mesh volume {vol:.5f} m3: normals or closure wrong")
+    # outward normals: each of int x n_x, int y n_y, int z n_z dS is the volume (the open waterplane
+    # z = 0 adds nothing to any of them)
+    vol = np.sum(mesh.faces_centers * mesh.faces_normals * mesh.faces_areas[:, None], axis=0)
+    if not np.allclose(vol, 4 / 3 * B2 * D * length, rtol=0.02):
+        raise RuntimeError(f"prism mesh volumes {np.round(vol, 5)} m3: normals or closure wrong")
     lid = mesh.generate_lid(z=-0.01 * D)
     return cpt.FloatingBody(mesh=mesh, lid_mesh=lid, dofs=cpt.rigid_body_dofs(rotation_center=(0, 0, 0))
                             ).with_only_dofs(["Heave"]), mesh.nb_faces

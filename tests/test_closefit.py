@@ -179,9 +179,10 @@ def test_lewis_is_the_two_term_map():
 # ---------------------------------------------------------------- against capytaine
 def test_wigley_section_coefficients_against_capytaine_prisms():
     """The close-fit 2-D coefficients of the Wigley midship section are within 3 % of capytaine's
-    per-metre estimate (3220/6440-panel prisms; the BEM values fell 1.3-1.7 % from the coarser
-    mesh, so the converged gap is smaller). The Lewis form of the same section is 5-8 % low in
-    added mass; that is what moves Wigley III's A33 (tests/test_strip.py)."""
+    per-metre estimate (3220/6440-panel prisms; the BEM added mass fell 1.4-1.7 % from the coarser
+    mesh, so the converged gap is smaller). Measured: a' -3.0, -1.7, -1.6 %, b' -0.8, -0.5, +0.2 %.
+    The Lewis form of the same section is 5-8 % low in added mass; that is what moves Wigley III's
+    A33 (tests/test_strip.py)."""
     ref = json.loads((ROOT / "tests" / "data" / "wigley_midship_section_capytaine.json").read_text())
     kb = np.array(ref["Kb"])
     om = np.sqrt(kb * G / B2)
