@@ -285,3 +285,22 @@ def test_closefit_bad_contour_is_a_one_line_error(lat, dep, word):
     with pytest.raises(VisorInputError, match=word) as exc:
         closefit_map(np.array(lat), np.array(dep), 4)
     assert "\n" not in str(exc.value)
+
+
+@pytest.mark.slow
+def test_capytaine_section_reference_regenerates():
+    """The capytaine reference of the Wigley midship section, regenerated on the coarse mesh
+    (1296/2576 panels, ~30 s), equals the values shipped in tests/data within 0.5 %; the fine-mesh
+    values there come from the same script (its command is recorded in the file)."""
+    pytest.importorskip("capytaine")
+    from section_2d_check import bem_heave
+
+    ref = json.loads((ROOT / "tests" / "data" / "wigley_midship_section_capytaine.json").read_text())
+    om = np.sqrt(np.array(ref["Kb"]) * G / B2)
+    a1, b1, _ = bem_heave(4.0, om, 0.05, 8)
+    a2, b2, _ = bem_heave(8.0, om, 0.05, 8)
+    area = 4 / 3 * B2 * D
+    a_p = (a2 - a1) / 4.0 / (RHO * area)
+    b_p = (b2 - b1) / 4.0 / (RHO * area) * np.sqrt(B2 / G)
+    np.testing.assert_allclose(a_p, ref["coarser_mesh"]["a_prime"], rtol=0.005)
+    np.testing.assert_allclose(b_p, ref["coarser_mesh"]["b_prime"], rtol=0.005)
