@@ -38,32 +38,17 @@ FORMULATIONS = ("stf", "ordinary")
 def wigley_fn03(formulation: str = "stf", hull=None) -> dict:
     """Wigley III at Fn 0.3, head seas: name -> list of (lambda/L, experiment, strip theory).
 
-    Same data and normalisations as scripts/wigley_comparison.py (Journée 1992, tables 6 and 8).
+    The heave, X3 and X5 rows of scripts/wigley_comparison.py's comparison (Journée 1992, tables 6
+    and 8) for one formulation.
     """
-    from wigley_comparison import load_data, wigley_hull
+    from wigley_comparison import compare
 
-    from visor_mj.hull import hydrostatics
-    from visor_mj.strip import LewisWarning, raos
+    from visor_mj.strip import LewisWarning
 
-    hull = hull or wigley_hull()
-    J = load_data()
-    L = hull.lpp
-    V = 0.3 * math.sqrt(G * L)
-    hs = hydrostatics(hull)
-    out = {}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", LewisWarning)
-        t = np.array(J["table_8_III_heave_head_waves_Fn0.3"])
-        om = np.sqrt(2 * np.pi * G / (t[:, 0] * L))
-        r = raos(hull, om, V, np.pi, formulation=formulation)
-        out["Fn 0.3 heave z/zeta"] = list(zip(t[:, 0], t[:, 1], np.abs(r.heave)))
-        t = np.array(J["table_6_III_wave_loads_restrained_Fn0.3"])
-        om = np.sqrt(2 * np.pi * G / (t[:, 0] * L))
-        k = om**2 / G
-        r = raos(hull, om, V, np.pi, formulation=formulation)
-        out["Fn 0.3 X3/(C33 zeta)"] = list(zip(t[:, 0], t[:, 1], np.abs(r.x3) / hs.c33))
-        out["Fn 0.3 X5/(k C55 zeta)"] = list(zip(t[:, 0], t[:, 2], np.abs(r.x5) / (k * hs.c55)))
-    return out
+        res = compare(hull, formulation=formulation)
+    return {name: res[name] for name in GATES}
 
 
 GATES = {"Fn 0.3 heave z/zeta": (1.25, 0.15), "Fn 0.3 X3/(C33 zeta)": (0.0, 0.15),

@@ -49,10 +49,11 @@ def load_data():
     return json.loads(DATA.read_text())
 
 
-def compare(hull=None, sections="lewis"):
+def compare(hull=None, sections="lewis", formulation="stf"):
     """All comparisons as a dict of name -> list of (key, experiment, strip theory).
 
-    ``sections``: the 2-D section shapes of strip theory, "lewis" or "closefit" (visor_mj.strip.raos)."""
+    ``sections``: the 2-D section shapes of strip theory, "lewis" or "closefit"; ``formulation``:
+    its speed terms, "stf" or "ordinary" (visor_mj.strip.raos)."""
     from visor_mj.hull import hydrostatics
     from visor_mj.strip import raos
 
@@ -66,23 +67,23 @@ def compare(hull=None, sections="lewis"):
     out = {}
     t = np.array(J["table_10_III_zero_speed_head_waves"])
     om = np.sqrt(2 * np.pi * G / (t[:, 0] * L))
-    r = raos(hull, om, 0.0, np.pi, sections=sections)
+    r = raos(hull, om, 0.0, np.pi, sections=sections, formulation=formulation)
     out["zero-speed heave z/zeta"] = list(zip(t[:, 0], t[:, 1], np.abs(r.heave)))
     out["zero-speed pitch theta L/(2 pi zeta)"] = list(zip(t[:, 0], t[:, 2], np.abs(r.pitch) * L / (2 * np.pi)))
     t = np.array(J["table_8_III_heave_head_waves_Fn0.3"])
     om = np.sqrt(2 * np.pi * G / (t[:, 0] * L))
-    r = raos(hull, om, V, np.pi, sections=sections)
+    r = raos(hull, om, V, np.pi, sections=sections, formulation=formulation)
     out["Fn 0.3 heave z/zeta"] = list(zip(t[:, 0], t[:, 1], np.abs(r.heave)))
     t = np.array(J["table_6_III_wave_loads_restrained_Fn0.3"])
     om = np.sqrt(2 * np.pi * G / (t[:, 0] * L))
-    r = raos(hull, om, V, np.pi, sections=sections)
+    r = raos(hull, om, V, np.pi, sections=sections, formulation=formulation)
     k = om**2 / G
     out["Fn 0.3 X3/(C33 zeta)"] = list(zip(t[:, 0], t[:, 1], np.abs(r.x3) / hs.c33))
     out["Fn 0.3 X5/(k C55 zeta)"] = list(zip(t[:, 0], t[:, 2], np.abs(r.x5) / (k * hs.c55)))
     t = np.array(J["table_2_III_forced_heave_Fn0.3"])
     we = t[:, 0] / np.sqrt(L / G)
     om = (-1 + np.sqrt(1 + 4 * V * we / G)) / (2 * V / G)  # head seas: omega_e = omega + omega^2 V / g
-    r = raos(hull, om, V, np.pi, sections=sections)
+    r = raos(hull, om, V, np.pi, sections=sections, formulation=formulation)
     out["Fn 0.3 A33/(rho vol)"] = list(zip(t[:, 0], t[:, 1], r.a33 / (rho * vol)))
     out["Fn 0.3 B33/(rho vol) sqrt(L/g)"] = list(zip(t[:, 0], t[:, 2], r.b33 / (rho * vol) * np.sqrt(L / G)))
     return out
