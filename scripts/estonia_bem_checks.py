@@ -44,10 +44,12 @@ def _setup():
 
 def bem_raos(M, hull, lines, om, nu=40, nz=24, lid=False, dofs=("Heave", "Pitch")):
     """|heave| (m/m), |pitch| (rad/m), |X3|, |X5| from capytaine, zero speed, head seas; rotation
-    about the CG (make_estonia_hull.bem_head_sea_raos)."""
-    X, F, _, npan = M.bem_head_sea_raos(lines, om, hull.rho, hull.kyy, nu=nu, nz=nz, lid=lid, dofs=dofs)
+    about the CG (make_estonia_hull.bem_head_sea_raos). Also returns the panel count and the solve
+    itself (X, F, A, B: complex motions and exciting forces, added mass and damping, pitch bow up)."""
+    X, F, _, npan, A, B = M.bem_head_sea_raos(lines, om, hull.rho, hull.kyy, nu=nu, nz=nz, lid=lid, dofs=dofs,
+                                              return_coefficients=True)
     ih, ip = list(dofs).index("Heave"), list(dofs).index("Pitch")
-    return np.abs(np.stack([X[:, ih], X[:, ip], F[:, ih], F[:, ip]], axis=1)), npan
+    return np.abs(np.stack([X[:, ih], X[:, ip], F[:, ih], F[:, ip]], axis=1)), npan, (X, F, A, B)
 
 
 def strip_variants(hull, om):
@@ -92,11 +94,11 @@ def strip_variants(hull, om):
     return rows
 
 
-def swap_blocks(M, hull, lines, om, r):
+def swap_blocks(bem, om, r):
     """|heave| of the strip-theory equations of motion with one block replaced by capytaine's
-    (pitch bow up, about the CG): the added-mass matrix, the damping matrix, the exciting force."""
-    bem = M.bem_head_sea_raos(lines, om, hull.rho, hull.kyy, return_coefficients=True)
-    X, F, Ab, Bb = bem[0], bem[1], bem[4], bem[5]
+    (pitch bow up, about the CG): the added-mass matrix, the damping matrix, the exciting force.
+    ``bem``: the (X, F, A, B) of the 2-dof capytaine solve (:func:`bem_raos`)."""
+    X, F, Ab, Bb = bem
     Mm = np.diag([r.mass_kg, r.i55_kgm2])
     C = np.array([[r.c33, r.c35], [r.c35, r.c55]])
     out = []
@@ -126,11 +128,11 @@ def main(argv=None):
                       ("2-dof, 60 x 36", {"nu": 60, "nz": 36}), ("2-dof, 80 x 48", {"nu": 80, "nz": 48}),
                       ("3-dof free surge, 40 x 24", {"dofs": ("Surge", "Heave", "Pitch")})):
         t = time.perf_counter()
-        X, npan = bem_raos(M, hull, lines, om, **kw)
+        X, npan, bem = bem_raos(M, hull, lines, om, **kw)
         print(f"  {label:28s} {npan:5d} panels: heave {np.round(X[:, 0], 4).tolist()} "
               f"pitch {np.round(X[:, 1], 5).tolist()}  ({time.perf_counter() - t:.0f} s)", flush=True)
         if label == "2-dof, 40 x 24":
-            X_ref = X
+            X_ref, bem_ref = X, bem
     print("\n3. strip theory")
     rows = strip_variants(hull, om)
     for label, r in rows:
@@ -140,7 +142,7 @@ def main(argv=None):
           f"|X3| {np.round(np.abs(r.x3) / X_ref[:, 2], 3).tolist()}, |X5| {np.round(np.abs(r.x5) / X_ref[:, 3], 3).tolist()}")
     print("\n4. which block of the strip-theory equations makes the heave gap: |heave| m/m with one block "
           "taken from capytaine (Lewis sections)")
-    sw = swap_blocks(M, hull, lines, om, r)
+    sw = swap_blocks(bem_ref, om, r)
     for key in sw[0]:
         print(f"  {key:26s} " + "  ".join(f"{d[key]:.3f}" for d in sw))
     return 0
