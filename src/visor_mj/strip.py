@@ -264,7 +264,7 @@ def closefit_maps(contours, n_terms=8, *, n_points=61, iterations=40):
     (m) and the rms distance of the points to the contour (S,) (m). Sections without an admissible
     map get NaN coefficients, ms = 0 and rms NaN.
     """
-    nt = int(n_terms)
+    nt = int(n_terms) if isinstance(n_terms, (int, np.integer)) and not isinstance(n_terms, bool) else -1
     if not 2 <= nt <= 30:
         raise VisorInputError(f"n_terms must be an integer in 2..30, got {n_terms!r}")
     if int(n_points) < 2 * nt + 4:
@@ -574,12 +574,9 @@ def section_data(hull, *, warn=True, nq=24, lcg=None, sections="lewis", n_terms=
     coefs = np.stack([a1, a3], axis=-1)
     rms = np.full(a1.shape, np.nan)
     if mapping == "closefit":
-        nt = int(n_terms)
-        if not 2 <= nt <= 30:
-            raise VisorInputError(f"n_terms must be an integer in 2..30, got {n_terms!r}")
-        coefs = np.concatenate([coefs, np.zeros((a1.size, nt - 2))], axis=1)
         idx = np.flatnonzero(ok)
-        c, m, r = closefit_maps([section_contour(hull, i) for i in idx], nt)
+        c, m, r = closefit_maps([section_contour(hull, i) for i in idx], n_terms)   # validates n_terms
+        coefs = np.concatenate([coefs, np.zeros((a1.size, c.shape[1] - 2))], axis=1)
         fit = np.all(np.isfinite(c), axis=1)
         coefs[idx[fit]], ms[idx[fit]], rms[idx[fit]] = c[fit], m[fit], r[fit]
         fallback = idx[~fit]
