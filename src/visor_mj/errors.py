@@ -37,3 +37,15 @@ def require_finite(name: str, value: Any) -> float:
     if not math.isfinite(v):
         raise VisorInputError(f"{name} must be finite, got {value!r}")
     return v
+
+
+def require_heading(name: str, value: Any) -> float:
+    """Return a wave heading in degrees, 0 <= value < 360, or raise :class:`VisorInputError`.
+
+    A heading outside that range is refused rather than wrapped, so that what is echoed is what
+    was asked for (180 head seas, 150 bow seas, 90 beam seas, 0 following seas).
+    """
+    v = require_finite(name, value)
+    if not 0.0 <= v < 360.0:
+        raise VisorInputError(f"{name} must be in [0, 360) deg (180 head seas, 150 bow seas), got {value!r}")
+    return v

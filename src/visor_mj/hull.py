@@ -40,6 +40,10 @@ from .errors import VisorInputError
 from .constants import G  # noqa: F401
 
 
+#: How far (fraction of Lpp) the perpendiculars may lie outside the stations, and (4 times it)
+#: how much longer than Lpp the stations may be.
+LPP_MARGIN = 0.1
+
 __all__ = ["Hull", "Hydrostatics", "load_offsets", "hull_from_dict", "hydrostatics", "section_properties",
            "write_offsets"]
 
@@ -181,6 +185,14 @@ def hull_from_dict(data: dict, source: str = "offsets") -> Hull:
             raise VisorInputError(f"{nm} must be > 0, got {v:g}")
     x = _vector("offsets.x", get("offsets", "x"))
     z = _vector("offsets.z", get("offsets", "z"))
+    # the perpendiculars (AP at x = 0, FP at x = lpp) must lie within the stations, give or take
+    # LPP_MARGIN of Lpp (a transom or a bulb may end short of them), and the stations must not be
+    # much longer than the ship: a wrong lpp scales x/Lpp and the pitch restoring by orders of magnitude
+    span = float(x[-1] - x[0])
+    if x[0] > LPP_MARGIN * lpp or x[-1] < (1.0 - LPP_MARGIN) * lpp or span > (1.0 + 4 * LPP_MARGIN) * lpp:
+        raise VisorInputError(
+            f"{source}: ship.lpp = {lpp:g} m disagrees with the stations ({x[0]:g} .. {x[-1]:g} m from AP): "
+            f"the AP (x = 0) and the FP (x = lpp) must lie within the stations")
     hb = get("offsets", "half_breadth")
     if not isinstance(hb, list) or len(hb) != len(x):
         n = len(hb) if isinstance(hb, list) else "no"

@@ -52,7 +52,7 @@ from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
-from .errors import VisorInputError, require_finite, require_positive
+from .errors import VisorInputError, require_finite, require_heading, require_positive
 
 __all__ = ["SeaConfig", "ShipConfig", "RunConfig", "VisorConfig", "OutputConfig", "Scenario",
            "load_scenario", "default_scenario", "parse_scenario", "CHANNELS", "LOCK_NAMES"]
@@ -70,6 +70,8 @@ CHANNELS = (
 )
 
 _DEFAULT_CAP_KN = 80.0 * 9.80665  # 80 t per lock (VisorAttachments default)
+#: A run must span at least this many encounter periods of the spectral peak.
+MIN_RUN_ENCOUNTERS = 2
 
 
 @dataclass(frozen=True)
@@ -240,7 +242,7 @@ def _validate(sc: Scenario) -> Scenario:
         raise VisorInputError(f"sea.components must be an integer >= 1, got {s.components!r}")
     sh = sc.ship
     require_positive("ship.speed_kn", sh.speed_kn, allow_zero=True)
-    require_finite("ship.heading_deg", sh.heading_deg)
+    require_heading("ship.heading_deg", sh.heading_deg)
     if sh.bow_wave_m is not None:
         require_positive("ship.bow_wave_m", sh.bow_wave_m, allow_zero=True)
     require_finite("ship.trim_correction_m", sh.trim_correction_m)
@@ -258,6 +260,15 @@ def _validate(sc: Scenario) -> Scenario:
     require_positive("run.dt", r.dt)
     if r.dt > 0.1:
         raise VisorInputError(f"run.dt must be <= 0.1 s to resolve the 0.1 s impact rise, got {r.dt}")
+    from .seastate import check_sea_steepness, check_time_step, encounter_frequency, max_encounter_frequency
+    check_sea_steepness(s.hs, s.t0, "sea")
+    check_time_step(r.dt, max_encounter_frequency(s.omega_max, sc.speed_mps, sc.heading_rad), "run.dt")
+    we_p = abs(float(encounter_frequency(2.0 * math.pi / s.t0, sc.speed_mps, sc.heading_rad)))
+    if we_p > 0 and r.hours * 3600.0 < MIN_RUN_ENCOUNTERS * 2.0 * math.pi / we_p:
+        t_min = MIN_RUN_ENCOUNTERS * 2.0 * math.pi / we_p
+        raise VisorInputError(f"run.hours = {r.hours:g} h ({r.hours * 3600:.3g} s) holds fewer than "
+                              f"{MIN_RUN_ENCOUNTERS} wave encounters at the spectral peak; give at least "
+                              f"{t_min / 3600:.2g} h ({t_min:.0f} s)")
     if isinstance(r.runs, bool) or not isinstance(r.runs, int) or r.runs < 1:
         raise VisorInputError(f"run.runs must be an integer >= 1, got {r.runs!r}")
     if r.method not in ("fast", "exact"):

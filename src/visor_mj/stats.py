@@ -276,6 +276,9 @@ P_TAIL_DEFAULT = 1e-2
 #: At least this many of the largest maxima are used for a tail fit, however short the record.
 MIN_TAIL_POINTS = 10
 
+class FewPointsWarning(UserWarning):
+    """A level asked at a probability that the simulated record does not resolve."""
+
 
 def _clean(peaks, name="peaks") -> np.ndarray:
     x = np.asarray(peaks, dtype=float).ravel()
@@ -638,6 +641,16 @@ def sspa_level(peaks, duration_s: float, measurement_s: float, weight_kN: float 
         raise VisorInputError(
             f"--measurement-s {measurement_s:g} s holds only {n_meas:.2f} encounters; need > 1")
     p = 1.0 / n_meas
+    few_tail = x.size * P_TAIL_DEFAULT < MIN_TAIL_POINTS
+    if few_tail or x.size * p < 1.0:
+        import warnings
+
+        why = (f"the tail fit (P <= {P_TAIL_DEFAULT:g}) needs {MIN_TAIL_POINTS / P_TAIL_DEFAULT:.0f} encounters"
+               if few_tail else "the level lies beyond the largest simulated maximum")
+        warnings.warn(
+            f"too few simulated encounters ({x.size} in {duration_s / 3600:.3g} h) for the level at P = {p:.3g}: "
+            f"{why}; simulate longer (at least {max(MIN_TAIL_POINTS / P_TAIL_DEFAULT, 1.0 / p) / rate / 3600:.2g} h)",
+            FewPointsWarning, stacklevel=2)
     lev = float(level_at(x, p, method))
     return {"encounters_in_measurement": n_meas, "p": p, "fz_level_kN": lev,
             "weight_kN": float(weight_kN), "compare_kN": lev + float(weight_kN),

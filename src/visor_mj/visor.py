@@ -287,12 +287,14 @@ def mesh_sha256(mesh) -> str:
     return h.hexdigest()
 
 
-def validate_user_mesh(path):
+def validate_user_mesh(path, geom: "VisorGeometry | None" = None):
     """Load a user visor mesh (STL/OBJ/PLY, metres, hull frame) and check it.
 
     Returns the trimesh.Trimesh. Raises :class:`VisorInputError` with one line naming the defect:
     missing/unreadable file, no triangles, not watertight, inconsistent winding, inverted normals,
-    implausible units (e.g. millimetres).
+    implausible units (e.g. millimetres), not placed where the visor is (:func:`check_mesh_placement`,
+    against ``geom``, default :class:`VisorGeometry`). The one validator of ``visor tables --mesh``
+    and of a scenario's ``[visor] mesh``.
     """
     import trimesh
 
@@ -322,7 +324,28 @@ def validate_user_mesh(path):
         raise VisorInputError(f"mesh: {p.name} has inverted normals (pointing inwards, negative volume)")
     if mesh.volume < 1e-6 * ext**3:
         raise VisorInputError(f"mesh: {p.name} encloses no volume")
+    check_mesh_placement(mesh, geom, name=f"mesh: {p.name}")
     return mesh
+
+
+def check_mesh_placement(mesh, geom: "VisorGeometry | None" = None, name: str = "mesh") -> None:
+    """Refuse a visor mesh that is not where the visor is, in the hull frame.
+
+    The mesh's bounding box must overlap the visor's box (from ``x_bulkhead`` to the stem,
+    ``z_low`` to ``z_top``; default :class:`VisorGeometry`) by at least half of the visor's length
+    and height. A mesh in another frame (origin at its own corner, z down, metres from the FP)
+    would otherwise run and give loads and moments about the wrong point.
+    """
+    g = geom or VisorGeometry()
+    (x0, _, z0), (x1, _, z1) = np.asarray(mesh.bounds, float)
+    vx0, vx1 = g.x_bulkhead, max(g.x_stem_foot, g.x_stem_top)
+    ox = min(x1, vx1) - max(x0, vx0)
+    oz = min(z1, g.z_top) - max(z0, g.z_low)
+    if ox < 0.5 * (vx1 - vx0) or oz < 0.5 * (g.z_top - g.z_low):
+        raise VisorInputError(
+            f"{name}: lies at x = {x0:.1f}..{x1:.1f} m, z = {z0:.1f}..{z1:.1f} m, but the visor is at "
+            f"x = {vx0:.1f}..{vx1:.1f} m, z = {g.z_low:.1f}..{g.z_top:.1f} m: give it in the hull frame "
+            "(x from AP forward, z above baseline)")
 
 
 # ----------------------------------------------------------------------------------------------
@@ -427,18 +450,30 @@ def fit_cubic_from_lower_end(z, values, z_low):
 # ----------------------------------------------------------------------------------------------
 # Tables
 # ----------------------------------------------------------------------------------------------
-def _read_csv(path):
+def _read_csv(path, label: str = "tables"):
+    """Read a numeric CSV with one header row into {column: array}; one-line errors for bad files."""
     path = Path(path)
     if not path.is_file():
-        raise VisorInputError(f"tables: file not found: {path}")
-    with open(path, newline="") as fh:
-        rows = [r for r in csv.reader(fh) if r and not r[0].startswith("#")]
-    header, data = rows[0], rows[1:]
+        raise VisorInputError(f"{label}: file not found: {path}")
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            rows = [r for r in csv.reader(fh) if r and not r[0].startswith("#")]
+    except (UnicodeDecodeError, csv.Error) as exc:
+        raise VisorInputError(f"{label}: {path.name} is not a CSV text file ({exc.__class__.__name__})") from None
+    if not rows:
+        raise VisorInputError(f"{label}: {path.name} has no header row")
+    header, data = [h.strip() for h in rows[0]], rows[1:]
+    if not data:
+        raise VisorInputError(f"{label}: {path.name} has a header but no data rows")
+    for i, r in enumerate(data):
+        if len(r) != len(header):
+            raise VisorInputError(f"{label}: {path.name} data row {i + 1} has {len(r)} values, the header "
+                                  f"has {len(header)} columns")
     try:
         arr = np.array(data, dtype=float)
     except ValueError:
-        raise VisorInputError(f"tables: non-numeric entries in {path.name}") from None
-    return {h.strip(): arr[:, i] for i, h in enumerate(header)}
+        raise VisorInputError(f"{label}: non-numeric entries in {path.name}") from None
+    return {h: arr[:, i] for i, h in enumerate(header)}
 
 
 def write_csv(path, columns: dict, fmt="%.6g"):
@@ -475,6 +510,11 @@ class VisorTables:
         for c in HYDRO_COLUMNS:
             if not np.all(np.isfinite(hydro[c])):
                 raise VisorInputError(f"tables: column {c!r} has non-finite values")
+        for c in ("volume_m3", "waterplane_area_m2", "m33_kg", "b33_kg_per_s"):
+            if np.any(np.asarray(hydro[c], float) < 0):
+                raise VisorInputError(f"tables: column {c!r} has negative values")
+        if np.any(np.diff(np.asarray(hydro["volume_m3"], float)) < 0):
+            raise VisorInputError("tables: volume_m3 must not decrease as the draught rises")
         self.source = str(source)
         self._d = d
         self._vol = np.asarray(hydro["volume_m3"], float)
@@ -592,8 +632,11 @@ def load_tables(path=None) -> VisorTables:
     prov = path.with_name(path.stem + "_provenance.json")
     z_low = z_top = None
     if prov.is_file():
-        meta = json.loads(prov.read_text())
-        z_low, z_top = meta.get("z_low_m"), meta.get("z_top_m")
+        try:
+            meta = json.loads(prov.read_text())
+            z_low, z_top = meta.get("z_low_m"), meta.get("z_top_m")
+        except (ValueError, UnicodeDecodeError, AttributeError):
+            raise VisorInputError(f"tables: {prov.name} is not a provenance JSON object") from None
     return VisorTables(hydro, hs, z_low=z_low, z_top=z_top, source=str(path))
 
 

@@ -9,7 +9,8 @@ import warnings
 
 import numpy as np
 
-from ..errors import VisorInputError
+from ..errors import VisorInputError, require_heading
+from ..fileio import check_figure_path
 from ..constants import G, KNOT  # noqa: F401
 
 
@@ -76,8 +77,9 @@ def run(args) -> int:
         if not math.isfinite(kn) or kn < 0:
             raise VisorInputError(f"--speed-kn must be finite and >= 0, got {kn!r}")
         speed = kn * KNOT
-    if not math.isfinite(args.heading):
-        raise VisorInputError(f"--heading must be finite, got {args.heading!r}")
+    require_heading("--heading", args.heading)
+    if args.plot:
+        check_figure_path(args.plot)
     if not 2 <= args.terms <= 30:
         raise VisorInputError(f"--terms must be an integer in 2..30, got {args.terms}")
     if args.lambda_over_l is not None:

@@ -2,18 +2,21 @@
 from __future__ import annotations
 
 import json
-import os
+import re
 import sys
 from pathlib import Path
 
 from ..errors import VisorInputError
+from ..fileio import atomic_path, output_folder
 
 DESCRIPTION = """\
 Simulate a scenario (TOML, schema in visor_mj.scenario) with the MuJoCo hull-visor-lock model:
 the eq. (7) visor load of VALC106 plus the hinge, lock and seat reactions and the opening moment.
 Writes to DIR, per run i: peaks_run<i>.npz (per-encounter maxima and minima of every channel),
 windows_run<i>.nc (NetCDF, ±window_s around the largest F_Z peaks), series_run<i>.nc (whole run,
-only with output.full_series = true); and summary.json (events, metadata, versions).
+only with output.full_series = true); and summary.json (events, metadata, versions), rewritten
+after each run. Run again into the same folder to resume: the runs already there are kept. A folder
+that holds another scenario's output is refused.
 """
 
 
@@ -33,31 +36,87 @@ def register(subparsers):
     return p
 
 
-def _prepare_out(path) -> Path:
-    out = Path(path)
+#: File names that ``run`` writes into its folder (``{i}`` = the 0-based run index).
+RUN_FILES = ("peaks_run{i}.npz", "windows_run{i}.nc", "series_run{i}.nc")
+SUMMARY = "summary.json"
+
+
+def _comparable(scenario_dict: dict) -> dict:
+    """The scenario as recorded in summary.json, less where it was read from."""
+    d = json.loads(json.dumps(scenario_dict, default=float))
+    d.pop("source", None)
+    return d
+
+
+def _existing_runs(out: Path, scenario_dict: dict) -> dict:
+    """Runs of this scenario already in ``out`` (resume), {index: summary entry}.
+
+    A folder that holds the output of another scenario, or run files without a summary.json (an
+    output not written by this version, or a folder edited by hand), is refused with a one-line
+    error, so that no stale file ends up beside a new summary.
+    """
+    files = sorted(p.name for p in out.glob("*_run*.*") if re.fullmatch(r"(peaks|windows|series)_run\d+\.(npz|nc)", p.name))
+    sfile = out / SUMMARY
+    if not sfile.exists():
+        if files:
+            raise VisorInputError(f"--out {out} holds run files ({files[0]}, ...) but no {SUMMARY}: "
+                                  "choose an empty folder or remove them")
+        return {}
     try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise VisorInputError(f"--out: cannot create folder {out} ({exc.strerror})") from None
-    if not os.access(out, os.W_OK):
-        raise VisorInputError(f"--out: folder {out} is not writable")
-    return out
+        old = json.loads(sfile.read_text())
+        old_sc, old_runs = old["scenario"], old["runs"]
+    except (OSError, ValueError, KeyError, TypeError):
+        raise VisorInputError(f"--out {out}: {SUMMARY} is not a visor-mj run summary; choose another folder") from None
+    if _comparable(old_sc) != _comparable(scenario_dict):
+        raise VisorInputError(f"--out {out} holds the output of another scenario ({old_sc.get('name')!r}, "
+                              "or other settings); choose another folder or remove it")
+    done = {}
+    for entry in old_runs:
+        i = int(entry["run"])
+        have = [(out / f.format(i=i)).exists() for f in RUN_FILES[:2]]
+        if all(have):
+            done[i] = entry
+    return done
 
 
 def _write_nc(ds, path: Path):
-    """NetCDF via h5netcdf (needs h5py); netCDF3 via scipy if h5py is missing. Atomic (tmp + rename)."""
-    tmp = path.with_name("." + path.name)
-    try:
-        ds.to_netcdf(tmp, engine="h5netcdf")
-    except ImportError:
-        print("visor-mj: h5py not installed; writing NetCDF3 with scipy (pip install h5py for NetCDF4)",
-              file=sys.stderr)
-        ds.to_netcdf(tmp, engine="scipy")
-    tmp.replace(path)
+    """NetCDF via h5netcdf (needs h5py); netCDF3 via scipy if h5py is missing. Atomic."""
+    with atomic_path(path) as tmp:
+        try:
+            ds.to_netcdf(tmp, engine="h5netcdf")
+        except ImportError:
+            print("visor-mj: h5py not installed; writing NetCDF3 with scipy (pip install h5py for NetCDF4)",
+                  file=sys.stderr)
+            ds.to_netcdf(tmp, engine="scipy")
+
+
+def _write_run(out: Path, i: int, res) -> dict:
+    """Write the files of run ``i``; return its summary entry."""
+    import numpy as np
+
+    with atomic_path(out / f"peaks_run{i}.npz") as tmp:
+        with open(tmp, "wb") as f:
+            np.savez_compressed(f, peak_times_s=res.peak_times_s,
+                                **{f"max_{k}": v for k, v in res.peaks.items()},
+                                **{f"min_{k}": v for k, v in res.minima.items()})
+    win = res.windows.assign_attrs(seed=str(res.metadata["seed"]), mujoco=res.metadata["versions"]["mujoco"],
+                                   visor_mj=res.metadata["versions"]["visor_mj"])
+    _write_nc(win, out / f"windows_run{i}.nc")
+    if res.series is not None:
+        _write_nc(res.series, out / f"series_run{i}.nc")
+    meta = {k: v for k, v in res.metadata.items() if k != "scenario"}
+    fz = res.peaks["fz_kN"]
+    meta["fz_max_kN"] = float(fz.max()) if fz.size else None
+    return {"run": i, "events": res.events, "metadata": meta}
+
+
+def _write_summary(out: Path, scenario_dict: dict, entries: dict) -> None:
+    summary = {"scenario": scenario_dict, "runs": [entries[i] for i in sorted(entries)]}
+    with atomic_path(out / SUMMARY) as tmp:
+        tmp.write_text(json.dumps(summary, indent=2, default=float) + "\n")
 
 
 def main(args) -> int:
-    import numpy as np
     from tqdm import tqdm
 
     from ..scenario import load_scenario
@@ -73,35 +132,31 @@ def main(args) -> int:
         raise VisorInputError(f"--runs must be between 1 and {sc.run.runs}, got {nruns}")
     if isinstance(args.workers, bool) or args.workers < 1:
         raise VisorInputError(f"--workers must be an integer >= 1, got {args.workers}")
-    out = _prepare_out(args.out)
-    sim = Simulator(sc)
-    summary = {"scenario": sc.to_dict(), "runs": []}
+    sdict = sc.to_dict()
+    out_path = Path(args.out)
+    done = _existing_runs(out_path, sdict) if out_path.is_dir() else {}
+    todo = [i for i in range(nruns) if i not in done]
+    sim = Simulator(sc) if todo else None        # every input is checked before a file is written
     progress = not args.no_progress
-    if args.workers == 1 or nruns == 1:
-        results = ((i, sim.run(i, progress=progress))
-                   for i in tqdm(range(nruns), desc=f"{sc.name}", unit="run", disable=not progress, file=sys.stderr))
-    else:
-        from ..campaign import simulate_runs
-        results = simulate_runs(sc, range(nruns), workers=args.workers, progress=progress, simulator=sim)
-    for i, res in results:
-        tmp = out / f".peaks_run{i}.npz"
-        np.savez_compressed(tmp, peak_times_s=res.peak_times_s,
-                            **{f"max_{k}": v for k, v in res.peaks.items()},
-                            **{f"min_{k}": v for k, v in res.minima.items()})
-        tmp.replace(out / f"peaks_run{i}.npz")
-        win = res.windows.assign_attrs(seed=str(res.metadata["seed"]), mujoco=res.metadata["versions"]["mujoco"],
-                                       visor_mj=res.metadata["versions"]["visor_mj"])
-        _write_nc(win, out / f"windows_run{i}.nc")
-        if res.series is not None:
-            _write_nc(res.series, out / f"series_run{i}.nc")
-        meta = {k: v for k, v in res.metadata.items() if k != "scenario"}
-        fz = res.peaks["fz_kN"]
-        meta["fz_max_kN"] = float(fz.max()) if fz.size else None
-        summary["runs"].append({"run": i, "events": res.events, "metadata": meta})
-        print(f"run {i}: seed {meta['seed']}, {meta['n_encounters']} encounters, max F_Z "
-              f"{meta['fz_max_kN']:.0f} kN, {len(res.events)} event(s), {meta['wall_s']:.1f} s", file=sys.stderr)
-    tmp = out / ".summary.json"
-    tmp.write_text(json.dumps(summary, indent=2, default=float) + "\n")
-    tmp.replace(out / "summary.json")
-    print(f"wrote {nruns} run(s) to {out}")
+    with output_folder(out_path, keep=lambda f: (f / SUMMARY).exists()) as out:
+        if done:
+            print(f"{out}: {len(done)} run(s) of this scenario already there; "
+                  f"{len(todo)} to simulate", file=sys.stderr)
+        if args.workers == 1 or len(todo) <= 1:
+            results = ((i, sim.run(i, progress=progress))
+                       for i in tqdm(todo, desc=f"{sc.name}", unit="run", disable=not progress, file=sys.stderr))
+        else:
+            from ..campaign import simulate_runs
+            results = simulate_runs(sc, todo, workers=args.workers, progress=progress, simulator=sim)
+        entries = dict(done)
+        for i, res in results:
+            entries[i] = entry = _write_run(out, i, res)
+            _write_summary(out, sdict, entries)
+            meta = entry["metadata"]
+            fz = "no encounter" if meta["fz_max_kN"] is None else f"max F_Z {meta['fz_max_kN']:.0f} kN"
+            print(f"run {i}: seed {meta['seed']}, {meta['n_encounters']} encounters, {fz}, "
+                  f"{len(res.events)} event(s), {meta['wall_s']:.1f} s", file=sys.stderr)
+        if not todo:
+            _write_summary(out, sdict, entries)
+    print(f"wrote {len(entries)} run(s) to {out}")
     return 0

@@ -7,7 +7,8 @@ import math
 
 import numpy as np
 
-from ..errors import VisorInputError, require_finite, require_positive
+from ..errors import VisorInputError, require_finite, require_heading, require_positive
+from ..fileio import check_figure_path
 
 
 def register(sub) -> None:
@@ -42,6 +43,9 @@ def register(sub) -> None:
 
 def _check_args(a) -> None:
     require_positive("hs", a.hs)
+    if a.t0 is not None and a.t1 is not None:
+        raise VisorInputError(f"give only one of --t0 (modal period) and --t1 (mean period), got --t0 {a.t0:g} "
+                              f"and --t1 {a.t1:g}")
     if a.t0 is not None:
         require_positive("t0", a.t0)
     if a.t1 is not None:
@@ -49,7 +53,9 @@ def _check_args(a) -> None:
     require_finite("speed-kn", a.speed_kn)
     if a.speed_kn < 0:
         raise VisorInputError(f"speed-kn must be >= 0, got {a.speed_kn}")
-    require_finite("heading", a.heading)
+    require_heading("heading", a.heading)
+    if a.plot is not None:
+        check_figure_path(a.plot)
     require_positive("hours", a.hours)
     require_positive("dt", a.dt)
     if a.components < 1:

@@ -42,13 +42,13 @@ def register(subparsers) -> None:
 
 
 def build_scenario(args):
-    from ..errors import VisorInputError, require_finite, require_positive
+    from ..errors import VisorInputError, require_heading, require_positive
     from ..scenario import default_scenario
 
     require_positive("--hs", args.hs)
     require_positive("--t0", args.t0)
     require_positive("--speed-kn", args.speed_kn, allow_zero=True)
-    require_finite("--heading", args.heading)
+    require_heading("--heading", args.heading)
     require_positive("--hours-per-run", args.hours_per_run)
     if args.runs < 1:
         raise VisorInputError(f"--runs must be >= 1, got {args.runs}")

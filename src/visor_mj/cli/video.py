@@ -157,10 +157,12 @@ def main(args, simulate=None) -> int:
     sc = sc.with_(run=run_upd or {"hours": sc.run.hours},
                   output={"window_s": max(sc.output.window_s, 0.6 * args.seconds + 1.0),
                           "windows_per_run": max(1, sc.output.windows_per_run)})
-    from ..sim import render
-    from ..sim import build_model
+    from ..offscreen import choose_backend
 
-    render.select_backend(verbose=not args.quiet)           # fail early, before simulating
+    choose_backend(verbose=not args.quiet)     # before mujoco is imported; fail early, before simulating
+    from ..sim import build_model, render
+
+    render.select_backend(verbose=False)
     if simulate is None:
         from ..sim import simulate
     res = simulate(sc, run=args.run, progress=not args.quiet)

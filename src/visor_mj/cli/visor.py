@@ -96,11 +96,9 @@ def plot_tables(tables, path):
 def _plot(args):
     from ..visor import load_tables
 
-    path = Path(args.file)
-    if path.suffix.lower() not in (".png", ".pdf", ".svg"):
-        raise VisorInputError(f"plot file must end in .png, .pdf or .svg, got {path.name!r}")
-    if not path.parent.exists():
-        raise VisorInputError(f"plot file folder does not exist: {path.parent}")
+    from ..fileio import check_figure_path
+
+    path = check_figure_path(args.file, "plot file")
     tables = load_tables(args.tables)
     plot_tables(tables, path)
     print(f"wrote {path}", file=sys.stderr)

@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import io
 import os
-import subprocess
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -41,63 +40,23 @@ from ..fileio import atomic_path
 __all__ = ["select_backend", "Arrow", "Track", "render_frames", "write_video", "RenderError"]
 
 
-class RenderError(VisorInputError):
-    """No off-screen OpenGL backend (one-line message with the fix)."""
-
-
-_PROBE = r"""
-import mujoco
-m = mujoco.MjModel.from_xml_string('<mujoco><worldbody><light pos="0 0 3"/>'
-    '<geom type="box" size="1 1 1" rgba="1 0 0 1"/></worldbody></mujoco>')
-d = mujoco.MjData(m); mujoco.mj_forward(m, d)
-r = mujoco.Renderer(m, 16, 16); r.update_scene(d); img = r.render(); r.close()
-assert img.max() > 0
-print("ok")
-"""
+from ..offscreen import RenderError, choose_backend  # noqa: E402,F401  (RenderError: public here too)
 
 _BACKEND: str | None = None
-
-
-def _probe(backend: str, timeout: float = 60.0) -> bool:
-    env = dict(os.environ, MUJOCO_GL=backend, PYOPENGL_PLATFORM=backend)
-    try:
-        r = subprocess.run([sys.executable, "-c", _PROBE], env=env, capture_output=True,
-                           text=True, timeout=timeout)
-    except (subprocess.TimeoutExpired, OSError):
-        return False
-    return r.returncode == 0 and "ok" in r.stdout
 
 
 def select_backend(verbose: bool = True) -> str:
     """Choose and activate the off-screen OpenGL backend: ``"egl"`` or ``"osmesa"``.
 
-    Respects ``MUJOCO_GL=egl|osmesa`` from the environment; otherwise probes EGL, then OSMesa.
-    Raises :class:`RenderError` with the fix when neither works.
+    The choice is :func:`visor_mj.offscreen.choose_backend` (``MUJOCO_GL`` if it renders, else
+    the other one, with a message); raises :class:`RenderError` with the fix when neither works.
     """
     global _BACKEND
-    if _BACKEND is not None:
-        return _BACKEND
-    say = (lambda m: print(m, file=sys.stderr)) if verbose else (lambda m: None)
-    env = os.environ.get("MUJOCO_GL", "").strip().lower()
-    if env in ("egl", "osmesa"):
-        backend = env
-        say(f"video: off-screen rendering with MUJOCO_GL={backend} (from the environment)")
-    else:
-        if env:
-            say(f"video: MUJOCO_GL={env!r} cannot render off screen; trying egl, then osmesa")
-        if _probe("egl"):
-            backend = "egl"
-            say("video: off-screen rendering with MUJOCO_GL=egl (EGL, e.g. Mesa llvmpipe on CPU)")
-        elif _probe("osmesa"):
-            backend = "osmesa"
-            say("video: EGL unavailable; off-screen rendering with MUJOCO_GL=osmesa (software)")
-        else:
-            raise RenderError(
-                "no off-screen OpenGL: EGL and OSMesa both failed (install libegl1 + libegl-mesa0, "
-                "or libosmesa6; or set MUJOCO_GL)")
-    _activate(backend)
-    _BACKEND = backend
-    return backend
+    if _BACKEND is None:
+        backend = choose_backend(verbose)
+        _activate(backend)
+        _BACKEND = backend
+    return _BACKEND
 
 
 def _activate(backend: str) -> None:

@@ -247,9 +247,9 @@ class Simulator:
         self.horizontal = scenario.visor.horizontal_model
         self.pressure = None
         if self.horizontal == "pressure":
-            import trimesh
             if scenario.visor.mesh:
-                mesh = trimesh.load(scenario.visor.mesh, force="mesh")
+                from ..visor import validate_user_mesh
+                mesh = validate_user_mesh(scenario.visor.mesh)
             else:
                 from ..visor import visor_mesh
                 mesh = visor_mesh()
