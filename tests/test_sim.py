@@ -101,8 +101,9 @@ def test_reactions_equal_rigid_body_balance_for_prescribed_motion(strong):
         err = np.max(np.abs(got[s] - ref[s])) / np.max(np.abs(ref[s]))
         assert err < 1e-3
     # decomposition: hinge + locks + seat add up to the joint reaction, and locks hold the moment
-    f, active, (hx, hz, seat), i_fail = base._split(kin, Frx, Frz, mo, *base.reactions_fast(kin, ld)[3:5],
-                                                    np.ones(3, bool), kin.t, [])
+    f, active, r, i_fail = base._split(kin, Frx, Frz, mo, *base.reactions_fast(kin, ld)[3:5],
+                                       np.ones(3, bool), kin.t, [])
+    hx, hz, seat = r.hinge_x, r.hinge_z, r.seat
     assert i_fail is None
     np.testing.assert_allclose((f * base.info.lock_lever).sum(1), np.maximum(mo, 0), rtol=1e-12, atol=1e-6)
     np.testing.assert_allclose(seat * base.info.lock_lever[0], np.maximum(-mo, 0), rtol=1e-12)

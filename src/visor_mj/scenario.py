@@ -66,7 +66,8 @@ CHANNELS = (
     "draught_m", "f_inertia_kN", "f_radiation_kN", "f_hydrostatic_kN", "f_froude_krylov_kN",
     "f_impact_kN", "f_steady_kN", "f_weight_kN", "fz_kN", "fx_kN", "hinge_fx_kN", "hinge_fz_kN",
     "lock_atlantic_kN", "lock_side_port_kN", "lock_side_starboard_kN", "opening_moment_kNm",
-    "opening_angle_deg",
+    "opening_angle_deg", "hydro_fz_kN", "locks_fx_kN", "locks_fz_kN", "seat_kN", "seat_fx_kN", "seat_fz_kN",
+    "visor_inertia_fx_kN", "visor_inertia_fz_kN",
 )
 
 _DEFAULT_CAP_KN = 80.0 * 9.80665  # 80 t per lock (VisorAttachments default)

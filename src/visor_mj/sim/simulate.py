@@ -68,6 +68,22 @@ class Kinematics:
 
 
 @dataclass
+class Reactions:
+    """Reactions on the visor (N, world x and z): through the hinge, the locks (total) and the seat.
+
+    ``seat`` is the seat's normal force (≥ 0, along the Atlantic lock's line, carrying closing
+    moments); ``seat_x, seat_z`` its components as a load on the hull."""
+
+    hinge_x: np.ndarray
+    hinge_z: np.ndarray
+    seat: np.ndarray
+    locks_x: np.ndarray
+    locks_z: np.ndarray
+    seat_x: np.ndarray
+    seat_z: np.ndarray
+
+
+@dataclass
 class RunResult:
     """One run: per-encounter peaks, windows, events, metadata (and the full series on request)."""
 
@@ -384,7 +400,7 @@ class Simulator:
 
         Lock i carries f_i = c_i M_L with c_i = k_i l_i / Σ_active k_j l_j² (M_L = max(M_open, 0));
         it fails when f_i > capacity_i (first exceedance in time; the others take its share at once).
-        Returns (f (n, nlock), active, (hinge_x, hinge_z, seat), i_fail or None)."""
+        Returns (f (n, nlock), active, :class:`Reactions`, i_fail or None)."""
         inf = self.info
         n = m_open.shape[0]
         ml = np.maximum(m_open, 0.0)
@@ -425,27 +441,35 @@ class Simulator:
                 break
         seat = np.maximum(-m_open, 0.0) * (1.0 / inf.lock_lever[0])
         ua = u[0]
-        hx = Fr_x - FLx + seat * (ct * ua[0] - st * ua[2])
-        hz = Fr_z - FLz + seat * (st * ua[0] + ct * ua[2])
-        return f, active, (hx, hz, seat), i_fail
+        sx, sz = seat * (ct * ua[0] - st * ua[2]), seat * (st * ua[0] + ct * ua[2])
+        return f, active, Reactions(Fr_x - FLx + sx, Fr_z - FLz + sz, seat, FLx, FLz, sx, sz), i_fail
 
     def reactions_fast(self, kin: Kinematics, ld):
         """Rigid-body (Newton-Euler) reactions of the locked visor on the prescribed hull, vectorised.
 
         Returns Fr (world x, z) on the visor through the joint and the opening moment (N m)."""
-        inf = self.info
         Fx, Fz, m_h, _, (c, s, ct, st, cx, cz) = self._hydro_wrench(kin, ld)
-        # COM relative to the pitch axis (ship origin), world
-        cg = inf.cg_hull
-        rx, rz = self._world(c, s, (inf.com_hull[0] - cg[0], inf.com_hull[2] - cg[2]))
-        w, a = kin.pitch[1], kin.pitch[2]
-        acx = -a * rz - w * w * rx
-        acz = kin.heave[2] + a * rx - w * w * rz
+        acx, acz = self.com_accel(kin, c, s)
+        a = kin.pitch[2]
         m = self.mass
         Fr_x = m * acx - Fx
         Fr_z = m * acz + m * G - Fz
         m_open = m_h + cx * (-m * G - m * acz) - cz * (-m * acx) - self.iyy * a
         return Fr_x, Fr_z, m_open, ct, st
+
+    def com_accel(self, kin: Kinematics, c=None, s=None):
+        """World acceleration (x, z), m/s², of the locked visor's COM carried by the prescribed hull.
+
+        ``c, s``: cos and sin of the hull's bow-up angle (pitch + trim), if already computed."""
+        inf = self.info
+        if c is None:
+            psi = kin.pitch[0] + inf.trim_rad
+            c, s = np.cos(psi), np.sin(psi)
+        # COM relative to the pitch axis (ship origin), world
+        cg = inf.cg_hull
+        rx, rz = self._world(c, s, (inf.com_hull[0] - cg[0], inf.com_hull[2] - cg[2]))
+        w, a = kin.pitch[1], kin.pitch[2]
+        return -a * rz - w * w * rx, kin.heave[2] + a * rx - w * w * rz
 
     def _controls(self, kin: Kinematics, ld):
         """rollout controls of the locked model (n, nv + 6 nbody): hull feed-forward and the
@@ -546,12 +570,21 @@ class Simulator:
                                + jacr[:, self._vdof] @ d.xfrc_applied[self._vid, 3:]
                                - d.qfrc_bias[self._vdof] - Mq[self._vdof])
                 seat = float(d.sensordata[self._sa["seat_force"][0]])
-                rows.append((kj, ld, Fr_x, Fr_z, m_open, th, seat))
+                rows.append((kj, ld, Fr_x, Fr_z, m_open, th, seat, d.xipos[self._vid, [0, 2]].copy()))
         return rows
 
     # ------------------------------------------------------------------ channels
-    def channels(self, kin: Kinematics, ld, f_locks, hinge, m_open, theta):
-        hx, hz, _seat = hinge
+    def channels(self, kin: Kinematics, ld, f_locks, r: "Reactions", m_open, theta, inertia=None):
+        """The output channels (names and units: :data:`visor_mj.scenario.CHANNELS`).
+
+        ``r``: the reactions on the visor (:class:`Reactions`); ``inertia``: the visor's inertial
+        force −m a_COM (x, z), N (default: that of the locked visor on the prescribed hull).
+        Reactions are reported as loads on the hull (minus the reaction on the visor), so that
+        hinge + locks + seat = hydrodynamic load + weight + inertia at every sample."""
+        hx, hz = r.hinge_x, r.hinge_z
+        if inertia is None:
+            acx, acz = self.com_accel(kin)
+            inertia = (-self.mass * acx, -self.mass * acz)
         ch = {
             "time_s": kin.t, "eta_m": kin.eta[0], "heave_m": kin.heave[0], "pitch_rad": kin.pitch[0],
             "rel_motion_m": ld["rel_motion"], "rel_velocity_mps": ld["rel_velocity"],
@@ -565,6 +598,14 @@ class Simulator:
         }
         for j, name in enumerate(self.info.lock_names):
             ch[f"lock_{name}_kN"] = f_locks[:, j] / 1e3
+        ch["hydro_fz_kN"] = ld["fz_hydro"] / 1e3
+        ch["locks_fx_kN"] = -r.locks_x / 1e3
+        ch["locks_fz_kN"] = -r.locks_z / 1e3
+        ch["seat_kN"] = r.seat / 1e3
+        ch["seat_fx_kN"] = r.seat_x / 1e3
+        ch["seat_fz_kN"] = r.seat_z / 1e3
+        ch["visor_inertia_fx_kN"] = inertia[0] / 1e3
+        ch["visor_inertia_fz_kN"] = inertia[1] / 1e3
         ch["opening_moment_kNm"] = m_open / 1e3
         ch["opening_angle_deg"] = np.degrees(theta) if np.ndim(theta) else np.full(kin.t.shape, np.degrees(theta))
         return ch
@@ -580,7 +621,7 @@ class Simulator:
         for k, ld, (Frx, Frz, mo, ct, st, th) in zip(kins, lds, reac):
             f, active, res, i_fail = self._split(k, Frx, Frz, mo, ct, st, active, k.t, events)
             if self.hinge_capacity is not None:
-                hm = np.hypot(res[0], res[1])[: i_fail]
+                hm = np.hypot(res.hinge_x, res.hinge_z)[: i_fail]
                 over = np.flatnonzero(hm > self.hinge_capacity)
                 if over.size and not any(e["lock"] == "hinge" and not e.get("visor_lost") for e in events):
                     events.append({"time_s": float(k.t[over[0]]), "lock": "hinge", "force_kN": float(hm[over[0]] / 1e3)})
@@ -719,9 +760,14 @@ class Simulator:
         ct, st = np.cos(kin.pitch[0] + self.info.trim_rad + th), np.sin(kin.pitch[0] + self.info.trim_rad + th)
         u = self.info.lock_dir_hull[0]
         seat = seatm / self.info.lock_lever[0]
-        hx = Frx + seat * (ct * u[0] - st * u[2])
-        hz = Frz + seat * (st * u[0] + ct * u[2])
-        return self.channels(kin, ld, f, (hx, hz, seat), mo, th)
+        sx, sz = seat * (ct * u[0] - st * u[2]), seat * (st * u[0] + ct * u[2])
+        zero = np.zeros_like(seat)
+        # the swinging visor's inertia: the COM's world acceleration by central differences of its
+        # positions at the step ends (one-sided at the two ends of the record)
+        com = np.array([r[7] for r in rows])
+        acc = np.gradient(np.gradient(com, self.dt, axis=0), self.dt, axis=0) if len(rows) > 2 else np.zeros_like(com)
+        inertia = (-self.mass * acc[:, 0], -self.mass * acc[:, 1])
+        return self.channels(kin, ld, f, Reactions(Frx + sx, Frz + sz, seat, zero, zero, sx, sz), mo, th, inertia)
 
     def _windows(self, we, coeffs, fz_peaks, ptimes, method, n_total, post, names, events=()):
         import xarray as xr
