@@ -38,7 +38,6 @@ import math  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
 import warnings  # noqa: E402
-from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -46,10 +45,7 @@ from visor_mj.hull import hydrostatics, load_offsets  # noqa: E402
 from visor_mj.paths import ESTONIA_DIR  # noqa: E402
 from visor_mj.seastate import draw_components, synthesize  # noqa: E402
 from visor_mj.strip import LewisWarning, raos  # noqa: E402
-
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
-import make_estonia_hull as M  # noqa: E402
+from visor_mj.validation import estonia_hull as M  # noqa: E402
 
 G = 9.80665
 KN = 1852.0 / 3600.0

@@ -5,7 +5,7 @@
     OMP_NUM_THREADS=1 python scripts/compare_strip_formulations.py --hours 1  # shorter records
 
 Prints
-1. Wigley III (Journée 1992, /work/shared/validation/wigley_journee1992.json) at Fn 0.3: heave,
+1. Wigley III (Journée 1992, tests/data/wigley_journee1992.json) at Fn 0.3: heave,
    X3, X5 of both formulations against the experiments (issue 3 gates: heave 15 % for
    lambda/L >= 1.25, X3/X5 15 %).
 2. MV Estonia (models/estonia/estonia.toml), head seas (mu = pi), V = 15 kn: heave, pitch and the
@@ -27,32 +27,23 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
-sys.path.insert(0, str(ROOT / "scripts"))
+
+from visor_mj.validation import wigley as W  # noqa: E402
 
 G = 9.80665
 KN = 1852.0 / 3600.0
 X_B = 77.14  # m, visor reference point in the moving frame (docs/conventions.md)
 FORMULATIONS = ("stf", "ordinary")
+WIGLEY_DATA = ROOT / "tests" / "data" / "wigley_journee1992.json"
 
 
 def wigley_fn03(formulation: str = "stf", hull=None) -> dict:
-    """Wigley III at Fn 0.3, head seas: name -> list of (lambda/L, experiment, strip theory).
-
-    The heave, X3 and X5 rows of scripts/wigley_comparison.py's comparison (Journée 1992, tables 6
-    and 8) for one formulation.
-    """
-    from wigley_comparison import compare
-
-    from visor_mj.strip import LewisWarning
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", LewisWarning)
-        res = compare(hull, formulation=formulation)
-    return {name: res[name] for name in GATES}
+    """Wigley III at Fn 0.3, head seas: name -> list of (lambda/L, experiment, strip theory), for
+    one formulation (visor_mj.validation.wigley.wigley_fn03 on tests/data/wigley_journee1992.json)."""
+    return W.wigley_fn03(WIGLEY_DATA, formulation, hull)
 
 
-GATES = {"Fn 0.3 heave z/zeta": (1.25, 0.15), "Fn 0.3 X3/(C33 zeta)": (0.0, 0.15),
-         "Fn 0.3 X5/(k C55 zeta)": (0.0, 0.15)}
+GATES = {name: W.GATES[name] for name in W.FN03_QUANTITIES}  # heave (lambda/L >= 1.25), X3, X5: 15 %
 
 
 def estonia_hull():

@@ -28,28 +28,24 @@ import argparse
 import sys
 import time
 import warnings
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
 G = 9.80665
 LAMBDA_OVER_L = np.array([1.0, 1.25])
 
 
 def _setup():
-    import make_estonia_hull as M
-
     from visor_mj.hull import load_offsets
     from visor_mj.paths import ESTONIA_DIR
+    from visor_mj.validation import estonia_hull as M
 
     return M, load_offsets(ESTONIA_DIR / "estonia.toml"), M.shipped_lines()
 
 
 def bem_raos(M, hull, lines, om, nu=40, nz=24, lid=False, dofs=("Heave", "Pitch")):
     """|heave| (m/m), |pitch| (rad/m), |X3|, |X5| from capytaine, zero speed, head seas; rotation
-    about the CG (make_estonia_hull.bem_head_sea_raos). Also returns the panel count and the solve
+    about the CG (visor_mj.validation.estonia_hull.bem_head_sea_raos). Also returns the panel count and the solve
     itself (X, F, A, B: complex motions and exciting forces, added mass and damping, pitch bow up)."""
     X, F, _, npan, A, B = M.bem_head_sea_raos(lines, om, hull.rho, hull.kyy, nu=nu, nz=nz, lid=lid, dofs=dofs,
                                               return_coefficients=True)

@@ -18,57 +18,9 @@ import time
 
 import numpy as np
 
-G = 9.80665
-RHO = 1000.0
-B2, D = 0.15, 0.1875
-
-
-def prism(length, dx, nz):
-    """capytaine Heave body: the parabolic section extruded over ``length`` (m), closed ends."""
-    import capytaine as cpt
-
-    nx = max(int(round(length / dx)), 2)
-    xs = np.linspace(-length / 2, length / 2, nx + 1)
-    zs = -D * np.linspace(0.0, 1.0, nz + 1)
-    ys = B2 * (1 - (zs / D) ** 2)
-    verts, faces = [], []
-
-    def v(p):
-        verts.append(p)
-        return len(verts) - 1
-
-    for s in (1.0, -1.0):                       # the two sides
-        grid = [[v((x, s * ys[j] if j < nz else 0.0, zs[j])) for j in range(nz + 1)] for x in xs]
-        for i in range(nx):
-            for j in range(nz):
-                q = [grid[i][j], grid[i][j + 1], grid[i + 1][j + 1], grid[i + 1][j]]
-                faces.append(q[::-1] if s > 0 else q)
-    for x, sgn in ((xs[0], -1.0), (xs[-1], 1.0)):  # end caps, strips between the mirrored sides
-        for j in range(nz):
-            q = [v((x, ys[j], zs[j])), v((x, -ys[j], zs[j])), v((x, -ys[j + 1] if j + 1 < nz else 0.0, zs[j + 1])),
-                 v((x, ys[j + 1] if j + 1 < nz else 0.0, zs[j + 1]))]
-            faces.append(q if sgn > 0 else q[::-1])
-    cpt.set_logging("ERROR")
-    mesh = cpt.Mesh(np.array(verts), np.array(faces)).merged()
-    # outward normals: each of int x n_x, int y n_y, int z n_z dS is the volume (the open waterplane
-    # z = 0 adds nothing to any of them)
-    vol = np.sum(mesh.faces_centers * mesh.faces_normals * mesh.faces_areas[:, None], axis=0)
-    if not np.allclose(vol, 4 / 3 * B2 * D * length, rtol=0.02):
-        raise RuntimeError(f"prism mesh volumes {np.round(vol, 5)} m3: normals or closure wrong")
-    lid = mesh.generate_lid(z=-0.01 * D)
-    return cpt.FloatingBody(mesh=mesh, lid_mesh=lid, dofs=cpt.rigid_body_dofs(rotation_center=(0, 0, 0))
-                            ).with_only_dofs(["Heave"]), mesh.nb_faces
-
-
-def bem_heave(length, omega, dx, nz):
-    import capytaine as cpt
-
-    body, npan = prism(length, dx, nz)
-    pbs = [cpt.RadiationProblem(body=body, radiating_dof="Heave", omega=w, rho=RHO, g=G) for w in omega]
-    res = cpt.BEMSolver().solve_all(pbs, progress_bar=False)
-    ds = cpt.assemble_dataset(res)
-    return (ds.added_mass.sel(radiating_dof="Heave", influenced_dof="Heave").values,
-            ds.radiation_damping.sel(radiating_dof="Heave", influenced_dof="Heave").values, npan)
+from visor_mj.constants import G
+# the prisms and their capytaine solve (this docstring is the --help text)
+from visor_mj.validation.sections2d import B2, D, RHO, bem_heave
 
 
 def main(argv=None):

@@ -7,15 +7,16 @@
     python scripts/wigley_comparison.py --sections closefit [--bem]   # close-fit instead of Lewis sections
     python scripts/wigley_comparison.py --unified [--bem]   # zero-speed rows with the unified 3-D interaction
 
-Source of the data: /work/shared/validation/wigley_journee1992.json (J.M.J. Journee, "Experiments
-and calculations on four Wigley hullforms", TU Delft Ship Hydromechanics Lab., Report 0909, 1992),
-tables 2, 6, 8 and 10 for hull III, with the normalisations given there. The offsets are generated
-from the analytic form y = B/2 (1 - zeta^2)(1 - xi^2)(1 + 0.2 xi^2), wall-sided above the waterline.
+Source of the data: tests/data/wigley_journee1992.json (J.M.J. Journee, "Experiments and
+calculations on four Wigley hullforms", Delft University of Technology, Ship Hydromechanics
+Laboratory, Report 0909, 1992), tables 2, 6, 8 and 10 for hull III, with the normalisations given
+there. The offsets are generated from the analytic form y = B/2 (1 - zeta^2)(1 - xi^2)(1 + 0.2 xi^2),
+wall-sided above the waterline. The hull, the comparison and the capytaine checks live in
+visor_mj.validation.wigley; this script prints them.
 """
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import warnings
 from pathlib import Path
@@ -25,158 +26,18 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-G = 9.80665
-DATA = Path("/work/shared/validation/wigley_journee1992.json")
-if not DATA.exists():
-    DATA = ROOT.parent / "shared" / "validation" / "wigley_journee1992.json"
+from visor_mj.constants import G  # noqa: E402
+from visor_mj.validation.wigley import (GATES, compare, load_data, wigley_bem_heave,  # noqa: E402
+                                        wigley_bem_wave_loads, wigley_hull, write_wigley_offsets)
 
-
-def wigley_hull(nx=41, nz=25, alpha=0.0):
-    """Wigley hull from the analytic form (Journee 1992): L 3 m, B 0.3 m, d 0.1875 m, KG 0.170, kyy 0.75."""
-    from visor_mj.hull import Hull
-
-    L, B, d = 3.0, 0.3, 0.1875
-    x = np.linspace(0.0, L, nx)
-    z = np.linspace(0.0, 1.2 * d, nz)
-    xi = 2 * x / L - 1
-    zeta = np.clip((d - z) / d, 0, 1)  # measured down from the waterline; wall-sided above it
-    y = (B / 2) * (1 - zeta[None, :] ** 2) * ((1 - xi**2) * (1 + 0.2 * xi**2))[:, None] \
-        + alpha * (zeta**2 * (1 - zeta**8))[None, :] * ((1 - xi**2) ** 4)[:, None]
-    return Hull(name="Wigley III" if alpha == 0 else f"Wigley alpha={alpha}", lpp=L, x=x, z=z, half_breadth=y,
-                draught_aft=d, draught_fwd=d, kg=0.170, kyy=0.75, rho=1000.0, lcg=None)
-
-
-def load_data():
-    return json.loads(DATA.read_text())
-
-
-def compare(hull=None, sections="lewis", formulation="stf", unified=False):
-    """All comparisons as a dict of name -> list of (key, experiment, strip theory).
-
-    ``sections``: the 2-D section shapes of strip theory, "lewis" or "closefit"; ``formulation``:
-    its speed terms, "stf" or "ordinary"; ``unified``: the zero-speed rows with the 3-D interaction
-    of unified theory (visor_mj.strip.raos; it has no forward-speed form, so the Fn 0.3 rows keep
-    strip theory)."""
-    from visor_mj.hull import hydrostatics
-    from visor_mj.strip import raos
-
-    hull = hull or wigley_hull()
-    J = load_data()
-    L = hull.lpp
-    vol = J["hull"]["displacement_m3"]
-    rho = hull.rho
-    V = 0.3 * np.sqrt(G * L)
-    hs = hydrostatics(hull)
-    out = {}
-    t = np.array(J["table_10_III_zero_speed_head_waves"])
-    om = np.sqrt(2 * np.pi * G / (t[:, 0] * L))
-    r = raos(hull, om, 0.0, np.pi, sections=sections, formulation=formulation, unified=unified)
-    out["zero-speed heave z/zeta"] = list(zip(t[:, 0], t[:, 1], np.abs(r.heave)))
-    out["zero-speed pitch theta L/(2 pi zeta)"] = list(zip(t[:, 0], t[:, 2], np.abs(r.pitch) * L / (2 * np.pi)))
-    t = np.array(J["table_8_III_heave_head_waves_Fn0.3"])
-    om = np.sqrt(2 * np.pi * G / (t[:, 0] * L))
-    r = raos(hull, om, V, np.pi, sections=sections, formulation=formulation)
-    out["Fn 0.3 heave z/zeta"] = list(zip(t[:, 0], t[:, 1], np.abs(r.heave)))
-    t = np.array(J["table_6_III_wave_loads_restrained_Fn0.3"])
-    om = np.sqrt(2 * np.pi * G / (t[:, 0] * L))
-    r = raos(hull, om, V, np.pi, sections=sections, formulation=formulation)
-    k = om**2 / G
-    out["Fn 0.3 X3/(C33 zeta)"] = list(zip(t[:, 0], t[:, 1], np.abs(r.x3) / hs.c33))
-    out["Fn 0.3 X5/(k C55 zeta)"] = list(zip(t[:, 0], t[:, 2], np.abs(r.x5) / (k * hs.c55)))
-    t = np.array(J["table_2_III_forced_heave_Fn0.3"])
-    we = t[:, 0] / np.sqrt(L / G)
-    om = (-1 + np.sqrt(1 + 4 * V * we / G)) / (2 * V / G)  # head seas: omega_e = omega + omega^2 V / g
-    r = raos(hull, om, V, np.pi, sections=sections, formulation=formulation)
-    out["Fn 0.3 A33/(rho vol)"] = list(zip(t[:, 0], t[:, 1], r.a33 / (rho * vol)))
-    out["Fn 0.3 B33/(rho vol) sqrt(L/g)"] = list(zip(t[:, 0], t[:, 2], r.b33 / (rho * vol) * np.sqrt(L / G)))
-    return out
-
-
-GATES = {  # (quantity, minimum key, tolerance) from issue 3's acceptance list
-    "zero-speed heave z/zeta": (1.0, 0.15),
-    "zero-speed pitch theta L/(2 pi zeta)": (1.0, 0.25),
-    "Fn 0.3 heave z/zeta": (1.25, 0.15),
-    "Fn 0.3 A33/(rho vol)": (0.0, 0.15),
-    "Fn 0.3 B33/(rho vol) sqrt(L/g)": (0.0, 0.15),
-    "Fn 0.3 X3/(C33 zeta)": (0.0, 0.15),
-    "Fn 0.3 X5/(k C55 zeta)": (0.0, 0.15),
-}
-
-
-def wigley_bem_body(nx=60, nz=12, L=3.0, B=0.3, d=0.1875, rotation_center=(0.0, 0.0, 0.0)):
-    """capytaine FloatingBody (Heave, Pitch) of the Wigley III surface, x from midship, z = 0 at
-    the waterline, outward normals, a lid 1 % of the draught below the waterline against irregular
-    frequencies. Panels: nx along the length, nz down each side."""
-    import capytaine as cpt
-
-    xi = np.linspace(-1.0, 1.0, nx + 1)
-    ze = np.linspace(0.0, 1.0, nz + 1)
-    idx, verts, faces = {}, [], []
-
-    def vid(i, j, s):
-        y = s * B / 2 * (1 - ze[j] ** 2) * (1 - xi[i] ** 2) * (1 + 0.2 * xi[i] ** 2)
-        key = (i, j, s if y != 0 else 0)
-        if key not in idx:
-            idx[key] = len(verts)
-            verts.append((xi[i] * L / 2, y, -ze[j] * d))
-        return idx[key]
-
-    for s in (1, -1):
-        for i in range(nx):
-            for j in range(nz):
-                q = [vid(i, j, s), vid(i + 1, j, s), vid(i + 1, j + 1, s), vid(i, j + 1, s)]
-                faces.append(q if s == 1 else q[::-1])
-    cpt.set_logging("ERROR")
-    mesh = cpt.Mesh(np.array(verts), np.array(faces))
-    return cpt.FloatingBody(mesh=mesh, lid_mesh=mesh.generate_lid(z=-0.01 * d),
-                            dofs=cpt.rigid_body_dofs(rotation_center=rotation_center)).with_only_dofs(["Heave", "Pitch"])
-
-
-def wigley_bem_heave(omega_prime, nx=60, nz=12, L=3.0, rho=1000.0):
-    """capytaine (3-D BEM, zero speed, infinite depth) heave A33 and B33 of Wigley III at
-    omega' = omega sqrt(L/g): a diagnostic of what strip theory leaves out (3-D flow) at the
-    frequencies of Journee's forced-heave table.
-    Returns (A33 / (rho vol), B33 / (rho vol) sqrt(L/g), panels); vol is the experiment's 0.078 m3."""
-    import capytaine as cpt
-
-    body = wigley_bem_body(nx, nz, L=L)
-    mesh = body.mesh
-    om = np.asarray(omega_prime, float) * np.sqrt(G / L)
-    solver = cpt.BEMSolver()
-    res = [solver.solve(cpt.RadiationProblem(body=body, radiating_dof="Heave", omega=w, rho=rho, g=G,
-                                             water_depth=np.inf)) for w in om]
-    vol = load_data()["hull"]["displacement_m3"]
-    a = np.array([r.added_mass["Heave"] for r in res]) / (rho * vol)
-    b = np.array([r.radiation_damping["Heave"] for r in res]) / (rho * vol) * np.sqrt(L / G)
-    return a, b, mesh.nb_faces
-
-
-def wigley_bem_wave_loads(lambda_over_l, nx=60, nz=12, L=3.0, rho=1000.0):
-    """capytaine zero-speed head-sea wave loads (Froude-Krylov + diffraction) on the restrained
-    Wigley III: complex X3 (N/m) and X5 (N m/m, about the CG's station, bow up), per unit amplitude."""
-    import capytaine as cpt
-    from capytaine.bem.airy_waves import froude_krylov_force
-
-    from visor_mj.hull import hydrostatics
-
-    xcg = hydrostatics(wigley_hull()).lcg_m - L / 2
-    body = wigley_bem_body(nx, nz, L=L, rotation_center=(xcg, 0.0, 0.0))
-    om = np.sqrt(2 * np.pi * G / (np.asarray(lambda_over_l, float) * L))
-    solver = cpt.BEMSolver()
-    X = []
-    for w in om:
-        pb = cpt.DiffractionProblem(body=body, wave_direction=np.pi, omega=w, rho=rho, g=G, water_depth=np.inf)
-        r = solver.solve(pb)
-        fk = froude_krylov_force(pb)  # result.forces is the diffraction part only (pitfalls.md)
-        X.append((r.forces["Heave"] + fk["Heave"], -(r.forces["Pitch"] + fk["Pitch"])))  # capytaine pitch: bow down
-    return np.array(X)
+DATA = ROOT / "tests" / "data" / "wigley_journee1992.json"
 
 
 def bem_table(panels=(60, 12), sections="lewis", unified=False):
     """Print strip theory, capytaine and experiment A33, B33 at Journee's forced-heave frequencies."""
     from visor_mj.strip import raos
 
-    J = load_data()
+    J = load_data(DATA)
     tab = np.array(J["table_2_III_forced_heave_Fn0.3"])
     wp, a_exp, b_exp = tab[:, 0], tab[:, 1], tab[:, 2]
     hull = wigley_hull()
@@ -184,7 +45,7 @@ def bem_table(panels=(60, 12), sections="lewis", unified=False):
     r = raos(hull, wp * np.sqrt(G / L), 0.0, np.pi, warn=False, sections=sections, unified=unified)
     a_s = r.a33 / (hull.rho * vol)
     b_s = r.b33 / (hull.rho * vol) * np.sqrt(L / G)
-    a_b, b_b, npan = wigley_bem_heave(wp, *panels)
+    a_b, b_b, npan = wigley_bem_heave(wp, *panels, data=J)
     m = "uni" if unified else "strip"   # the columns of our model: strip theory, or with the unified interaction
     print(f"\nHeave A33, B33 of Wigley III at omega': {'unified theory' if unified else 'strip theory'} and "
           f"capytaine at zero speed ({npan} panels), experiment at Fn 0.3")
@@ -218,16 +79,11 @@ def main(argv=None):
                          "(Newman 1978); the Fn 0.3 rows keep strip theory")
     args = ap.parse_args(argv)
     if args.write_offsets:
-        from visor_mj.hull import write_offsets
-
-        write_offsets(args.write_offsets, wigley_hull(), header=(
-            "Wigley hull III (Journee 1992), from the analytic form; generated by\n"
-            "python scripts/wigley_comparison.py --write-offsets tests/data/wigley3.toml"),
-            displacement_m3=0.0780)
+        write_wigley_offsets(args.write_offsets)
         print(f"wrote {args.write_offsets}")
         return 0
     warnings.simplefilter("ignore")
-    res = compare(sections=args.sections, unified=args.unified)
+    res = compare(DATA, sections=args.sections, unified=args.unified)
     label = "Lewis" if args.sections == "lewis" else "close-fit (8 terms)"
     print(f"Wigley III, strip theory (STF 1970, {label} sections + Ursell-Tasai) vs Journee (1992) experiments"
           + ("; zero-speed rows with the unified 3-D interaction (Newman 1978)" if args.unified else ""))

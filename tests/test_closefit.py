@@ -31,9 +31,11 @@ from visor_mj.hull import load_offsets
 from visor_mj.strip import (LewisWarning, _ut_solve, closefit_map, closefit_maps, conformal_added_mass_infinite,
                             conformal_admissible, conformal_area, conformal_contour, conformal_heave_coefficients,
                             lewis_coefficients, lewis_heave_coefficients, raos, section_data)
+from visor_mj.validation.sections2d import bem_heave
+from visor_mj.validation.wigley import GATES, compare, load_data, wigley_bem_heave, wigley_hull
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
+DATA = Path(__file__).resolve().parent / "data"
+WIGLEY_DATA = DATA / "wigley_journee1992.json"  # Journee (1992), tests/data/README.md
 G = 9.80665
 RHO = 1000.0
 B2, D = 0.15, 0.1875          # Wigley III midship section: half-breadth, draught (m)
@@ -46,7 +48,7 @@ def _wigley_section(n=60):
 
 @pytest.fixture(scope="module")
 def wigley():
-    return load_offsets(ROOT / "tests" / "data" / "wigley3.toml")
+    return load_offsets(DATA / "wigley3.toml")
 
 
 # ---------------------------------------------------------------- the fit
@@ -183,7 +185,7 @@ def test_wigley_section_coefficients_against_capytaine_prisms():
     mesh, so the converged gap is smaller). Measured: a' -3.0, -1.7, -1.6 %, b' -0.8, -0.5, +0.2 %.
     The Lewis form of the same section is 5-8 % low in added mass; that is what moves Wigley III's
     A33 (tests/test_strip.py)."""
-    ref = json.loads((ROOT / "tests" / "data" / "wigley_midship_section_capytaine.json").read_text())
+    ref = json.loads((DATA / "wigley_midship_section_capytaine.json").read_text())
     kb = np.array(ref["Kb"])
     om = np.sqrt(kb * G / B2)
     c, m, _ = closefit_map(*_wigley_section(), 8)
@@ -224,11 +226,9 @@ def test_closefit_long_wave_limit_and_zero_speed_equality(wigley, formulation):
 
 @pytest.fixture(scope="module")
 def comparison_closefit():
-    from wigley_comparison import GATES, compare
-
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", LewisWarning)
-        return compare(sections="closefit"), GATES
+        return compare(WIGLEY_DATA, sections="closefit"), GATES
 
 
 def test_wigley_iii_every_gate_with_closefit_sections(comparison_closefit):
@@ -243,13 +243,13 @@ def test_wigley_iii_every_gate_with_closefit_sections(comparison_closefit):
 
 
 def test_rao_cli_sections_option(tmp_path):
-    cmd = [sys.executable, "-m", "visor_mj", "rao", str(ROOT / "tests" / "data" / "wigley3.toml"),
+    cmd = [sys.executable, "-m", "visor_mj", "rao", str(DATA / "wigley3.toml"),
            "--froude", "0.3", "--lambda-over-l", "1.25", "2", "--json"]
     lew = json.loads(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout)
     cf = json.loads(subprocess.run(cmd + ["--sections", "closefit"], capture_output=True, text=True,
                                    check=True).stdout)
     assert lew["sections"] == "lewis" and cf["sections"] == "closefit"
-    hull = load_offsets(ROOT / "tests" / "data" / "wigley3.toml")
+    hull = load_offsets(DATA / "wigley3.toml")
     r = raos(hull, np.array(cf["omega"]), 0.3 * math.sqrt(G * hull.lpp), math.pi, sections="closefit")
     np.testing.assert_allclose(cf["heave_amp"], np.abs(r.heave), rtol=1e-12)
     bad = subprocess.run(cmd + ["--sections", "closefit", "--terms", "1"], capture_output=True, text=True)
@@ -261,14 +261,12 @@ def test_wigley_closefit_a33_approaches_3d_bem():
     """With close-fit sections strip theory converges to the 3-D zero-speed A33 of capytaine as
     omega' grows: strip/BEM 0.73, 0.87, 0.92, 0.96, 0.975 at omega' = 2.22 ... 4.45 (Lewis: 0.71 ... 0.91)."""
     pytest.importorskip("capytaine")
-    from wigley_comparison import load_data, wigley_bem_heave, wigley_hull
-
-    J = load_data()
+    J = load_data(WIGLEY_DATA)
     wp = np.array(J["table_2_III_forced_heave_Fn0.3"])[:, 0]
     hull = wigley_hull()
     r = raos(hull, wp * np.sqrt(G / hull.lpp), 0.0, math.pi, sections="closefit")
     a_strip = r.a33 / (hull.rho * J["hull"]["displacement_m3"])
-    a_bem, b_bem, _ = wigley_bem_heave(wp, nx=60, nz=12)
+    a_bem, b_bem, _ = wigley_bem_heave(wp, nx=60, nz=12, data=J)
     gap = np.abs(1 - a_strip / a_bem)
     assert np.all(np.diff(gap) < 0)
     assert gap[-1] < 0.04
@@ -293,9 +291,7 @@ def test_capytaine_section_reference_regenerates():
     (1296/2576 panels, ~30 s), equals the values shipped in tests/data within 0.5 %; the fine-mesh
     values there come from the same script (its command is recorded in the file)."""
     pytest.importorskip("capytaine")
-    from section_2d_check import bem_heave
-
-    ref = json.loads((ROOT / "tests" / "data" / "wigley_midship_section_capytaine.json").read_text())
+    ref = json.loads((DATA / "wigley_midship_section_capytaine.json").read_text())
     om = np.sqrt(np.array(ref["Kb"]) * G / B2)
     a1, b1, _ = bem_heave(4.0, om, 0.05, 8)
     a2, b2, _ = bem_heave(8.0, om, 0.05, 8)

@@ -5,9 +5,7 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,11 +13,9 @@ import pytest
 from visor_mj.hull import hydrostatics, load_offsets
 from visor_mj.paths import ESTONIA_DIR
 from visor_mj.strip import LewisWarning, raos
+from visor_mj.validation import estonia_hull as M
 from visor_mj.visor import VisorGeometry
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
-import make_estonia_hull as M  # noqa: E402
 
 G = 9.80665
 

@@ -1,11 +1,11 @@
 """Offsets loading, validation and hydrostatics (visor_mj.hull).
 
 Physics checks against closed forms: a box barge and the Wigley hull III (Journee 1992: volume
-0.0780 m3, Awp 0.6240 m2, KB = 5d/8; /work/shared/validation/wigley_journee1992.json).
+0.0780 m3, Awp 0.6240 m2, KB = 5d/8; tests/data/wigley_journee1992.json, cited in
+tests/data/README.md).
 """
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -13,9 +13,9 @@ import pytest
 
 from visor_mj.errors import VisorInputError
 from visor_mj.hull import Hull, hydrostatics, load_offsets, write_offsets
+from visor_mj.validation.wigley import write_wigley_offsets
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
+DATA = Path(__file__).resolve().parent / "data"
 G = 9.80665
 
 
@@ -51,7 +51,7 @@ def test_trimmed_box_volume_and_lcb():
 
 
 def test_wigley_offsets_match_journee_particulars():
-    h = load_offsets(ROOT / "tests" / "data" / "wigley3.toml")
+    h = load_offsets(DATA / "wigley3.toml")
     hs = hydrostatics(h)
     assert hs.volume_m3 == pytest.approx(0.0780, rel=0.01)
     assert hs.awp_m2 == pytest.approx(0.6240, rel=0.01)
@@ -60,12 +60,10 @@ def test_wigley_offsets_match_journee_particulars():
 
 
 def test_shipped_wigley_offsets_regenerate(tmp_path):
-    from wigley_comparison import main
-
     p = tmp_path / "w.toml"
-    main(["--write-offsets", str(p)])
+    write_wigley_offsets(p)
     a = load_offsets(p)
-    b = load_offsets(ROOT / "tests" / "data" / "wigley3.toml")
+    b = load_offsets(DATA / "wigley3.toml")
     np.testing.assert_allclose(a.half_breadth, b.half_breadth, atol=1e-6)
     np.testing.assert_allclose(a.x, b.x)
 

@@ -6,7 +6,7 @@ at zero speed, where both have no speed terms and share the 2-D coefficients, Fr
 
 Published data: Wigley hull III, J.M.J. Journee (1992), "Experiments and calculations on four
 Wigley hullforms", TU Delft Ship Hydromechanics Laboratory Report 0909, tables 2, 6, 8, 10
-(/work/shared/validation/wigley_journee1992.json). Analytic limits: the infinite-frequency heave
+(tests/data/wigley_journee1992.json). Analytic limits: the infinite-frequency heave
 added mass of a semicircle rho pi R^2 / 2 and of Lewis forms (rho pi/2) Ms^2 ((1 + a1)^2 + 3 a3^2)
 (Landweber & de Macagno 1957); the energy-flux relation B = rho omega pi^2 |A|^2 of the radiated
 wave; the Kramers-Kronig relation a(w) - a(inf) = (2/pi) PV int_0^inf b(v) / (v^2 - w^2) dv
@@ -15,7 +15,6 @@ wave; the Kramers-Kronig relation a(w) - a(inf) = (2/pi) PV int_0^inf b(v) / (v^
 from __future__ import annotations
 
 import math
-import sys
 import warnings
 from pathlib import Path
 
@@ -26,16 +25,17 @@ from visor_mj.errors import VisorInputError
 from visor_mj.hull import load_offsets
 from visor_mj.strip import (LewisWarning, lewis_coefficients, lewis_contour, lewis_heave_coefficients,
                             radiated_wave_damping, raos, semicircle_heave_coefficients, sigma_bounds)
+from visor_mj.validation.wigley import compare, load_data, wigley_bem_heave, wigley_fn03, wigley_hull
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
+DATA = Path(__file__).resolve().parent / "data"
+WIGLEY_DATA = DATA / "wigley_journee1992.json"  # Journee (1992), tests/data/README.md
 G = 9.80665
 RHO = 1000.0
 
 
 @pytest.fixture(scope="module")
 def wigley():
-    return load_offsets(ROOT / "tests" / "data" / "wigley3.toml")
+    return load_offsets(DATA / "wigley3.toml")
 
 
 # ---------------------------------------------------------------- Lewis sections
@@ -167,11 +167,9 @@ def test_vectorised_shapes_and_bad_input(wigley):
 # ---------------------------------------------------------------- Wigley III vs Journee (1992)
 @pytest.fixture(scope="module")
 def comparison():
-    from wigley_comparison import compare
-
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", LewisWarning)
-        return compare()
+        return compare(WIGLEY_DATA)
 
 
 def _check(rows, kmin, tol):
@@ -281,9 +279,7 @@ def test_ordinary_bad_formulation(wigley):
 
 @pytest.fixture(scope="module")
 def ordinary_fn03():
-    from compare_strip_formulations import wigley_fn03
-
-    return wigley_fn03("ordinary")
+    return wigley_fn03(WIGLEY_DATA, "ordinary")
 
 
 def test_wigley_fn03_heave_ordinary(ordinary_fn03):
@@ -317,16 +313,14 @@ def test_wigley_a33_approaches_3d_bem_as_frequency_grows():
     omega' grows over Journee's forced-heave frequencies (3-D end effects fade), ending within 10 %.
     Measured: strip/BEM = 0.71, 0.84, 0.88, 0.90, 0.91 at omega' = 2.22 ... 4.45 (README)."""
     pytest.importorskip("capytaine")
-    from wigley_comparison import load_data, wigley_bem_heave, wigley_hull
-
-    J = load_data()
+    J = load_data(WIGLEY_DATA)
     wp = np.array(J["table_2_III_forced_heave_Fn0.3"])[:, 0]
     hull = wigley_hull()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", LewisWarning)
         r = raos(hull, wp * np.sqrt(G / hull.lpp), 0.0, math.pi)
     a_strip = r.a33 / (hull.rho * J["hull"]["displacement_m3"])
-    a_bem, _, _ = wigley_bem_heave(wp, nx=60, nz=12)
+    a_bem, _, _ = wigley_bem_heave(wp, nx=60, nz=12, data=J)
     gap = np.abs(1 - a_strip / a_bem)
     assert np.all(np.diff(gap) < 0)
     assert gap[-1] < 0.10

@@ -17,7 +17,6 @@ Checks, from the kernel up:
 from __future__ import annotations
 
 import math
-import sys
 import warnings
 from pathlib import Path
 
@@ -30,9 +29,10 @@ from visor_mj.hull import hydrostatics, load_offsets
 from visor_mj.paths import ESTONIA_DIR
 from visor_mj.strip import (LewisWarning, interaction_matrix, raos, section_data, unified_lambda,
                             unified_radiation, conformal_heave_coefficients)
+from visor_mj.validation.wigley import load_data, wigley_bem_heave, wigley_bem_wave_loads, wigley_hull
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
+DATA = Path(__file__).resolve().parent / "data"
+WIGLEY_DATA = DATA / "wigley_journee1992.json"  # Journee (1992), tests/data/README.md
 G = 9.80665
 
 
@@ -151,8 +151,6 @@ def test_unified_tends_to_strip_theory_in_short_waves(estonia):
 
 
 def test_unified_converges_in_the_number_of_stations():
-    from wigley_comparison import wigley_hull
-
     om = np.array([2.22, 3.34]) * math.sqrt(G / 3.0)
     a = [_raos(wigley_hull(nx=nx), om, sections="closefit", unified=True).a33 for nx in (41, 81)]
     np.testing.assert_allclose(a[0], a[1], rtol=5e-3)
@@ -180,14 +178,12 @@ def test_wigley_unified_radiation_matches_3d_bem():
     """Zero-speed A33, B33 of Wigley III at Journee's omega' = 2.22 ... 4.45: close-fit strip theory is
     27 % short of capytaine's A33 at omega' = 2.22; with the unified interaction both are within 4 %."""
     pytest.importorskip("capytaine")
-    from wigley_comparison import load_data, wigley_bem_heave, wigley_hull
-
-    J = load_data()
+    J = load_data(WIGLEY_DATA)
     wp = np.array(J["table_2_III_forced_heave_Fn0.3"])[:, 0]
     hull = wigley_hull()
     norm = hull.rho * J["hull"]["displacement_m3"]
     r = _raos(hull, wp * np.sqrt(G / hull.lpp), sections="closefit", unified=True)
-    a_bem, b_bem, _ = wigley_bem_heave(wp, nx=60, nz=12)
+    a_bem, b_bem, _ = wigley_bem_heave(wp, nx=60, nz=12, data=J)
     np.testing.assert_allclose(r.a33 / norm, a_bem, rtol=0.04)
     np.testing.assert_allclose(r.b33 / norm * np.sqrt(hull.lpp / G), b_bem, rtol=0.04)
 
@@ -197,8 +193,6 @@ def test_wigley_unified_wave_loads_match_3d_bem():
     """Zero-speed head-sea |X3|, |X5| at lambda/L = 1 ... 2: strip theory is 7-10 % (X3) and 8-20 % (X5)
     above capytaine; with the unified diffraction within 5 %."""
     pytest.importorskip("capytaine")
-    from wigley_comparison import wigley_bem_wave_loads, wigley_hull
-
     lol = np.array([1.0, 1.5, 2.0])
     hull = wigley_hull()
     Xb = wigley_bem_wave_loads(lol)
