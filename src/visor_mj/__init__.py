@@ -14,6 +14,8 @@ Modules, in the order of the physics chain:
 - :mod:`visor_mj.sim`       -- the MuJoCo model and simulation (the only module importing mujoco)
 - :mod:`visor_mj.stats`     -- per-encounter peaks, exceedance, tail fits (4)
 - :mod:`visor_mj.cli`       -- the ``visor-mj`` command
+- :mod:`visor_mj.validation` -- reference cases (Wigley III, Journee 1992; 2-D sections; the Estonia
+  hull's lines and its capytaine RAOs) for the tests and ``scripts/``
 
 Conventions are in ``docs/conventions.md``. SI units inside; loads are reported in kN.
 """
