@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import VisorInputError, require_positive
+from .fileio import atomic_write_text
 from .visor import (
     G,
     HYDRO_COLUMNS,
@@ -308,5 +309,5 @@ def build_tables(source=None, out_dir=None, n: int = DEFAULT_N, levels: int = DE
         "cubic_fit_variable": "u = draught - z_low [m]; value = c1 u + c2 u^2 + c3 u^3",
         "elapsed_s": round((_dt.datetime.now(_dt.timezone.utc) - t0).total_seconds(), 1),
     }
-    (out_dir / "visor_hydro_provenance.json").write_text(json.dumps(prov, indent=2) + "\n")
+    atomic_write_text(out_dir / "visor_hydro_provenance.json", json.dumps(prov, indent=2) + "\n")
     return prov

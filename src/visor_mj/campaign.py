@@ -52,7 +52,7 @@ import numpy as np
 
 from . import stats
 from .errors import VisorInputError, require_positive
-from .fileio import atomic_path
+from .fileio import atomic_savefig, atomic_write_bytes, atomic_write_text
 from .paths import ESTONIA_DIR
 
 CASES_DIR = ESTONIA_DIR / "cases"
@@ -82,23 +82,8 @@ __all__ = [
 # --------------------------------------------------------------------------------------------
 # Files
 # --------------------------------------------------------------------------------------------
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` via a temporary file in the same folder and ``os.replace``."""
-    with atomic_path(path) as tmp:
-        with open(tmp, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    atomic_write_bytes(path, text.encode("utf-8"))
-
-
 def _atomic_savefig(fig, path: Path, dpi=110) -> None:
-    buf = io.BytesIO()
-    fig.savefig(buf, format=Path(path).suffix.lstrip(".") or "png", dpi=dpi)
-    atomic_write_bytes(path, buf.getvalue())
+    atomic_savefig(fig, path, dpi=dpi)
     import matplotlib.pyplot as plt
 
     plt.close(fig)

@@ -1,16 +1,53 @@
 """Atomic file output: write to a temporary file in the same folder, then ``os.replace``.
 
 A reader never sees a half-written file, and an interrupted write leaves the old file (if any)
-in place and no temporary behind.
+in place and no temporary behind. The finished file has the mode of an ordinary new file,
+``0o666 & ~umask`` (``tempfile.mkstemp`` makes its file 0o600 whatever the umask; the mode is
+set before the move).
+
+Every writer of the package goes through :func:`atomic_path` (or the helpers built on it,
+:func:`atomic_write_bytes`, :func:`atomic_write_text`, :func:`atomic_savefig`).
 """
 from __future__ import annotations
 
+import io
 import os
 import tempfile
+import threading
 from contextlib import contextmanager
 from pathlib import Path
 
 from .errors import VisorInputError
+
+__all__ = ["atomic_path", "atomic_write_bytes", "atomic_write_text", "atomic_savefig", "current_umask",
+           "new_file_mode"]
+
+_UMASK_LOCK = threading.Lock()
+
+
+def current_umask() -> int:
+    """The process umask, read without changing it where the system allows.
+
+    Linux reports it in ``/proc/self/status`` ("Umask:" line, kernel 4.7+); elsewhere the only
+    way is to set it and put it back (``os.umask``), done under a lock so that this module's own
+    threads never see the temporary value.
+    """
+    try:
+        with open("/proc/self/status", encoding="ascii", errors="replace") as f:
+            for line in f:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    with _UMASK_LOCK:
+        mask = os.umask(0o077)
+        os.umask(mask)
+    return mask
+
+
+def new_file_mode() -> int:
+    """The mode ``open(path, "w")`` gives a new file: ``0o666 & ~umask``."""
+    return 0o666 & ~current_umask()
 
 
 @contextmanager
@@ -18,7 +55,8 @@ def atomic_path(path, label: str | None = None, suffix: str | None = None):
     """Yield a temporary path beside ``path``; on success move it onto ``path``, else delete it.
 
     The temporary has ``suffix`` (default: ``path``'s own, else ".tmp"), since writers such as
-    imageio choose the format by it.
+    imageio choose the format by it. Before the move it gets the mode of an ordinary new file
+    (:func:`new_file_mode`), so the umask decides who may read the output.
     A folder that cannot be written gives a one-line :class:`VisorInputError` naming ``label``
     (default: the path).
     """
@@ -31,6 +69,7 @@ def atomic_path(path, label: str | None = None, suffix: str | None = None):
         raise VisorInputError(f"{label or path}: cannot write there ({exc.strerror or exc})") from None
     try:
         yield Path(tmp)
+        os.chmod(tmp, new_file_mode())
         os.replace(tmp, path)
     except BaseException:
         try:
@@ -38,3 +77,24 @@ def atomic_path(path, label: str | None = None, suffix: str | None = None):
         except OSError:
             pass
         raise
+
+
+def atomic_write_bytes(path, data: bytes, label: str | None = None) -> None:
+    """Write ``data`` to ``path`` via a temporary file in the same folder and ``os.replace``."""
+    with atomic_path(path, label=label) as tmp:
+        with open(tmp, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+
+
+def atomic_write_text(path, text: str, label: str | None = None) -> None:
+    """UTF-8 ``text`` to ``path``, atomically (:func:`atomic_write_bytes`)."""
+    atomic_write_bytes(path, text.encode("utf-8"), label=label)
+
+
+def atomic_savefig(fig, path, dpi=110, label: str | None = None) -> None:
+    """Save a matplotlib figure to ``path`` atomically, in the format of its suffix (default PNG)."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format=Path(path).suffix.lstrip(".") or "png", dpi=dpi)
+    atomic_write_bytes(path, buf.getvalue(), label=label)

@@ -253,7 +253,9 @@ def write_offsets(path, hull: Hull, *, header: str = "", displacement_m3: float 
     lines += ["", "[offsets]", f"x = {arr(hull.x)}", f"z = {arr(hull.z)}", "half_breadth = ["]
     lines += [f"  {arr(row)}," for row in hull.half_breadth]
     lines += ["]", ""]
-    Path(path).write_text("\n".join(lines))
+    from .fileio import atomic_write_text
+
+    atomic_write_text(path, "\n".join(lines))
 
 
 # --------------------------------------------------------------------------------------------

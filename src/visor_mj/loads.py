@@ -63,6 +63,7 @@ from typing import Protocol
 import numpy as np
 
 from .errors import VisorInputError, require_finite
+from .fileio import atomic_write_text
 from .constants import G, KNOT, RHO_BALTIC  # noqa: F401
 from .paths import ESTONIA_DIR
 
@@ -725,20 +726,20 @@ def write_tables(out_dir=None, tables=None, speeds_kn=(10.0, 12.0, 15.0, 20.0)):
     from . import __version__
     out = Path(out_dir) if out_dir is not None else ESTONIA_DIR
     out.mkdir(parents=True, exist_ok=True)
-    with (out / "bow_wave.csv").open("w") as fh:
-        fh.write("# VALC106 Table 4.1 nominal bow-wave heights; the 0.33 m trim correction (§5) is added separately\n")
-        fh.write("speed_kn,bow_wave_m\n10,0.40\n12,0.65\n15,1.00\n")
+    atomic_write_text(out / "bow_wave.csv",
+                      "# VALC106 Table 4.1 nominal bow-wave heights; the 0.33 m trim correction (§5) is added separately\n"
+                      "speed_kn,bow_wave_m\n10,0.40\n12,0.65\n15,1.00\n")
     if tables is None:
         from .visor import load_tables
         tables = load_tables()
     model = SteadyForceModel.calibrated(tables)
     ds = np.round(np.arange(np.floor(tables.z_low * 4) / 4, tables.z_top + 0.26, 0.25), 3)
     F = model.table(tables, ds, speeds_kn)
-    with (out / "steady_force.csv").open("w") as fh:
-        fh.write("# F_st(d, V) = C 0.5 rho V^2 A_wv(d), kN; d = water level at the visor (m above baseline)\n")
-        fh.write(",".join(["draught_m"] + [f"f_st_kN@{s:g}kn" for s in speeds_kn]) + "\n")
-        for i, d in enumerate(ds):
-            fh.write(",".join([f"{d:.3f}"] + [f"{F[i, j] / 1e3:.3f}" for j in range(len(speeds_kn))]) + "\n")
+    lines = ["# F_st(d, V) = C 0.5 rho V^2 A_wv(d), kN; d = water level at the visor (m above baseline)",
+             ",".join(["draught_m"] + [f"f_st_kN@{s:g}kn" for s in speeds_kn])]
+    for i, d in enumerate(ds):
+        lines.append(",".join([f"{d:.3f}"] + [f"{F[i, j] / 1e3:.3f}" for j in range(len(speeds_kn))]))
+    atomic_write_text(out / "steady_force.csv", "\n".join(lines) + "\n")
     prov = {
         "what": "bow-wave speed table and steady vertical force F_st(d, V) of the MV Estonia visor",
         "model": ("F_st = C * 0.5 * rho * V^2 * A_wv(d), C from VALC106 §3.3.4: 100 t at 15 kn at a large "
@@ -755,5 +756,5 @@ def write_tables(out_dir=None, tables=None, speeds_kn=(10.0, 12.0, 15.0, 20.0)):
         "versions": {"visor_mj": __version__, "numpy": np.__version__, "python": platform.python_version()},
         "command": 'python -c "from visor_mj.loads import write_tables; write_tables()"',
     }
-    (out / "steady_force.json").write_text(json.dumps(prov, indent=2) + "\n")
+    atomic_write_text(out / "steady_force.json", json.dumps(prov, indent=2) + "\n")
     return model

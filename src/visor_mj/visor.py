@@ -445,7 +445,10 @@ def write_csv(path, columns: dict, fmt="%.6g"):
     """Write a dict of equal-length arrays as a CSV with a header row."""
     names = list(columns)
     arr = np.stack([np.asarray(columns[n], float) for n in names], 1)
-    np.savetxt(path, arr, delimiter=",", header=",".join(names), comments="", fmt=fmt)
+    from .fileio import atomic_path
+
+    with atomic_path(path) as tmp:
+        np.savetxt(tmp, arr, delimiter=",", header=",".join(names), comments="", fmt=fmt)
 
 
 class VisorTables:

@@ -35,7 +35,8 @@ def register(sub) -> None:
 
 def run(a) -> int:
     from .. import stats
-    from ..campaign import atomic_write_text, check_writable, plot_exceedance, plot_time_history
+    from ..campaign import check_writable, plot_exceedance, plot_time_history
+    from ..fileio import atomic_savefig, atomic_write_text
     from ..errors import VisorInputError, require_positive
     from ..scenario import default_scenario
     from ..sim import simulate
@@ -86,10 +87,8 @@ def run(a) -> int:
 
     fig = plot_time_history(plt, [(a.run, res.windows)], SimpleNamespace(label="visor-mj demo: VALC106 base case"))
     figs = [out / "demo_load_history.png"]
-    from ..campaign import _atomic_savefig
-
     if fig is not None:
-        _atomic_savefig(fig, figs[0])
+        atomic_savefig(fig, figs[0])
         plt.close(fig)
     fig2, ax = plt.subplots(figsize=(7, 5))
     plot_exceedance(ax, fz, f"F_Z, {duration / 3600:.1f} h, seed {sc.sea.seeds[a.run]}")
@@ -98,7 +97,7 @@ def run(a) -> int:
            title="Base case: exceedance of the vertical visor load")
     ax.legend(fontsize=8)
     figs.append(out / "demo_exceedance.png")
-    _atomic_savefig(fig2, figs[1])
+    atomic_savefig(fig2, figs[1])
     plt.close(fig2)
     atomic_write_text(out / "demo_summary.txt", text + "\n")
     for f in figs:

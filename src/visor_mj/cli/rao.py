@@ -146,9 +146,9 @@ def _plot(path, name, speed, heading, out):
         a.set_xlabel("wave frequency omega (rad/s)")
     fig.suptitle(f"{name}: V = {speed:.2f} m/s, heading {heading:g} deg (strip theory)")
     fig.tight_layout()
+    from ..fileio import atomic_savefig
+
     try:
-        fig.savefig(path)
-    except OSError as exc:
-        raise VisorInputError(f"--plot: cannot write {path!r}: {exc.strerror}") from None
+        atomic_savefig(fig, path, dpi="figure", label="--plot")
     finally:
         plt.close(fig)

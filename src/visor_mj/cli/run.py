@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from ..errors import VisorInputError
+from ..fileio import atomic_path, atomic_write_text
 
 DESCRIPTION = """\
 Simulate a scenario (TOML, schema in visor_mj.scenario) with the MuJoCo hull-visor-lock model:
@@ -45,15 +46,14 @@ def _prepare_out(path) -> Path:
 
 
 def _write_nc(ds, path: Path):
-    """NetCDF via h5netcdf (needs h5py); netCDF3 via scipy if h5py is missing. Atomic (tmp + rename)."""
-    tmp = path.with_name("." + path.name)
-    try:
-        ds.to_netcdf(tmp, engine="h5netcdf")
-    except ImportError:
-        print("visor-mj: h5py not installed; writing NetCDF3 with scipy (pip install h5py for NetCDF4)",
-              file=sys.stderr)
-        ds.to_netcdf(tmp, engine="scipy")
-    tmp.replace(path)
+    """NetCDF via h5netcdf (needs h5py); netCDF3 via scipy if h5py is missing. Atomic (fileio)."""
+    with atomic_path(path) as tmp:
+        try:
+            ds.to_netcdf(tmp, engine="h5netcdf")
+        except ImportError:
+            print("visor-mj: h5py not installed; writing NetCDF3 with scipy (pip install h5py for NetCDF4)",
+                  file=sys.stderr)
+            ds.to_netcdf(tmp, engine="scipy")
 
 
 def main(args) -> int:
@@ -84,11 +84,10 @@ def main(args) -> int:
         from ..campaign import simulate_runs
         results = simulate_runs(sc, range(nruns), workers=args.workers, progress=progress, simulator=sim)
     for i, res in results:
-        tmp = out / f".peaks_run{i}.npz"
-        np.savez_compressed(tmp, peak_times_s=res.peak_times_s,
-                            **{f"max_{k}": v for k, v in res.peaks.items()},
-                            **{f"min_{k}": v for k, v in res.minima.items()})
-        tmp.replace(out / f"peaks_run{i}.npz")
+        with atomic_path(out / f"peaks_run{i}.npz") as tmp:
+            np.savez_compressed(tmp, peak_times_s=res.peak_times_s,
+                                **{f"max_{k}": v for k, v in res.peaks.items()},
+                                **{f"min_{k}": v for k, v in res.minima.items()})
         win = res.windows.assign_attrs(seed=str(res.metadata["seed"]), mujoco=res.metadata["versions"]["mujoco"],
                                        visor_mj=res.metadata["versions"]["visor_mj"])
         _write_nc(win, out / f"windows_run{i}.nc")
@@ -100,8 +99,6 @@ def main(args) -> int:
         summary["runs"].append({"run": i, "events": res.events, "metadata": meta})
         print(f"run {i}: seed {meta['seed']}, {meta['n_encounters']} encounters, max F_Z "
               f"{meta['fz_max_kN']:.0f} kN, {len(res.events)} event(s), {meta['wall_s']:.1f} s", file=sys.stderr)
-    tmp = out / ".summary.json"
-    tmp.write_text(json.dumps(summary, indent=2, default=float) + "\n")
-    tmp.replace(out / "summary.json")
+    atomic_write_text(out / "summary.json", json.dumps(summary, indent=2, default=float) + "\n")
     print(f"wrote {nruns} run(s) to {out}")
     return 0

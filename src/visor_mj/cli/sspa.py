@@ -89,9 +89,8 @@ def main(args, simulate=None) -> int:
         if args.json == "-":
             print(txt)
         else:
-            from ..campaign import atomic_write_text
-            from pathlib import Path
-            atomic_write_text(Path(args.json), txt)
+            from ..fileio import atomic_write_text
+            atomic_write_text(args.json, txt, label="--json")
     if args.json != "-":
         print(f"SSPA comparison (VALC106 §5.2): heading {args.heading:g} deg, {args.speed_kn:g} kn, "
               f"Hs {args.hs:g} m, T0 {args.t0:g} s, measurement {args.measurement_s:g} s")

@@ -89,8 +89,12 @@ def plot_tables(tables, path):
     ax.set_title("Bow visor: displacement, heave added mass and damping (cf. VALC106 Fig. 3.5)", fontsize=9)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    from ..fileio import atomic_savefig
+
+    try:
+        atomic_savefig(fig, path, dpi=120, label="plot file")
+    finally:
+        plt.close(fig)
 
 
 def _plot(args):

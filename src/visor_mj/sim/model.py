@@ -63,6 +63,7 @@ import mujoco
 import numpy as np
 
 from ..errors import VisorInputError
+from ..fileio import atomic_write_text
 from ..loads import G, LCG, LPP, T_AFT, T_FWD, trim_draught
 from ..paths import ESTONIA_DIR
 
@@ -319,7 +320,7 @@ def save_model(spec, path, info: ModelInfo | None = None):
     xml = spec.to_xml()
     # meshes relative to the MJCF's own folder, so the file opens anywhere
     xml = xml.replace(f'meshdir="{spec.meshdir}"', 'meshdir="."')
-    p.write_text(xml)
+    atomic_write_text(p, xml)
     prov = {
         "what": "MuJoCo model of the MV Estonia hull, hinged bow visor and locks (visor_mj.sim.model)",
         "inputs": ["visor_mj.visor.VisorAttachments()", "models/estonia/hull.stl", "models/estonia/visor.stl",
@@ -330,7 +331,7 @@ def save_model(spec, path, info: ModelInfo | None = None):
                      "python": platform.python_version()},
         "command": "python -m visor_mj.sim.model",
     }
-    p.with_name(p.stem + "_provenance.json").write_text(json.dumps(prov, indent=2) + "\n")
+    atomic_write_text(p.with_name(p.stem + "_provenance.json"), json.dumps(prov, indent=2) + "\n")
     if info is not None:
         info.xml_path = str(p)
     return p

@@ -1,0 +1,90 @@
+"""Atomic writes (visor_mj.fileio) give files the mode of an ordinary new file: 0o666 & ~umask.
+
+``tempfile.mkstemp`` makes its file 0o600; moved into place as is, every output would be
+unreadable to the group and others whatever the umask (issue 14, item 1).
+"""
+from __future__ import annotations
+
+import json
+import os
+import stat
+
+import numpy as np
+import pytest
+
+from visor_mj import fileio
+
+
+@pytest.fixture(params=[0o022, 0o027, 0o077, 0o002], ids=oct)
+def umask(request):
+    old = os.umask(request.param)
+    try:
+        yield request.param
+    finally:
+        os.umask(old)
+
+
+def mode(p) -> int:
+    return stat.S_IMODE(os.stat(p).st_mode)
+
+
+#: what the umask leaves of rw-rw-rw-, written out (not computed with the code's formula)
+EXPECTED = {0o022: 0o644, 0o027: 0o640, 0o077: 0o600, 0o002: 0o664}
+
+
+def test_umask_is_read_without_changing_it(umask):
+    assert fileio.current_umask() == umask
+    assert os.umask(umask) == umask                      # still in force after the read
+
+
+def test_atomic_writers_honour_the_umask(tmp_path, umask):
+    from visor_mj import campaign             # the campaign's writers are the same helpers
+
+    campaign.atomic_write_text(tmp_path / "a.txt", "x\n")
+    campaign.atomic_write_bytes(tmp_path / "b.bin", b"\0")
+    with fileio.atomic_path(tmp_path / "c.npz") as tmp:
+        np.savez(tmp, x=np.arange(3))
+    for name in ("a.txt", "b.bin", "c.npz"):
+        assert mode(tmp_path / name) == EXPECTED[umask], name
+    # the same as a file made with plain open()
+    with open(tmp_path / "plain", "w"):
+        pass
+    assert mode(tmp_path / "plain") == EXPECTED[umask]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt", "b.bin", "c.npz", "plain"]   # no temporaries
+    assert campaign.atomic_write_text is fileio.atomic_write_text    # one helper, not a copy
+
+
+def test_replacing_a_file_gives_the_new_files_mode(tmp_path):
+    p = tmp_path / "s.json"
+    p.write_text("{}")
+    os.chmod(p, 0o600)
+    old = os.umask(0o022)
+    try:
+        fileio.atomic_write_text(p, "[]")
+    finally:
+        os.umask(old)
+    assert mode(p) == 0o644 and p.read_text() == "[]"
+
+
+@pytest.mark.parametrize("mask, expected", [(0o022, 0o644), (0o027, 0o640)])
+def test_run_outputs_honour_the_umask(tmp_path, capsys, mask, expected):
+    """Every file `visor-mj run` and `visor-mj rao --plot` write: NetCDF, npz, JSON, PNG."""
+    from visor_mj.cli import main
+
+    sc = tmp_path / "case.toml"
+    sc.write_text('name = "t"\n[sea]\nseeds = [11]\n[run]\nhours = 0.02\nruns = 1\n')
+    out = tmp_path / "out"
+    png = tmp_path / "rao.png"
+    wigley = __import__("pathlib").Path(__file__).parent / "data" / "wigley3.toml"
+    old = os.umask(mask)
+    try:
+        assert main(["run", str(sc), "--out", str(out), "--no-progress"]) == 0
+        assert main(["rao", str(wigley), "--omega", "4", "--plot", str(png)]) == 0
+    finally:
+        os.umask(old)
+    files = sorted(out.iterdir())
+    assert [p.name for p in files] == ["peaks_run0.npz", "summary.json", "windows_run0.nc"]
+    for p in files + [png]:
+        assert mode(p) == expected, p.name
+    assert json.loads((out / "summary.json").read_text())["runs"][0]["run"] == 0
+    capsys.readouterr()
