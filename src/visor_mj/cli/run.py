@@ -88,7 +88,7 @@ def main(args) -> int:
             np.savez_compressed(tmp, peak_times_s=res.peak_times_s,
                                 **{f"max_{k}": v for k, v in res.peaks.items()},
                                 **{f"min_{k}": v for k, v in res.minima.items()})
-        win = res.windows.assign_attrs(seed=str(res.metadata["seed"]), mujoco=res.metadata["versions"]["mujoco"],
+        win = res.windows.assign_attrs(mujoco=res.metadata["versions"]["mujoco"],      # seed, run: set by the simulation
                                        visor_mj=res.metadata["versions"]["visor_mj"])
         _write_nc(win, out / f"windows_run{i}.nc")
         if res.series is not None:

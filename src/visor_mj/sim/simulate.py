@@ -47,6 +47,7 @@ import mujoco
 import numpy as np
 
 from .. import loads as L
+from ..attributes import annotate
 from ..errors import VisorInputError
 from ..scenario import CHANNELS, Scenario
 from .model import ModelInfo, build_model
@@ -669,6 +670,11 @@ class Simulator:
         series = None
         if full is not None:
             series = self._dataset({c: np.concatenate([f[c] for f in full]) for c in names}, names)
+        for ds in (windows, series):
+            if ds is not None:
+                ds.attrs["run"] = int(run)                    # 0-based, as in the file names
+                if meta["seed"] is not None:
+                    ds.attrs["seed"] = meta["seed"]           # an integer attribute, not a string
         return RunResult(peaks=maxima, minima=minima, peak_times_s=ptimes, windows=windows, events=events,
                          metadata=meta, series=series, at_fz_peak=acc.at_max())
 
@@ -772,8 +778,7 @@ class Simulator:
         ds = xr.Dataset({c: (("window", "sample"), data[c]) for c in names if c != "time_s"},
                         coords={"window": np.arange(len(wins)), "peak_time_s": ("window", [tp for tp, _ in wins]),
                                 "time_s": (("window", "sample"), data["time_s"])})
-        for c in ds.data_vars:
-            ds[c].attrs["units"] = c.rsplit("_", 1)[-1]
+        annotate(ds)
         ds.attrs.update({"title": f"visor-mj windows ±{w:g} s around the largest F_Z peaks",
                          "scenario": self.sc.name, "dt_s": self.dt,
                          "failure_window": int(post is not None)})
@@ -781,7 +786,9 @@ class Simulator:
 
     def _dataset(self, cols, names):
         import xarray as xr
-        return xr.Dataset({c: ("time", cols[c]) for c in names if c != "time_s"}, coords={"time_s": ("time", cols["time_s"])})
+        ds = xr.Dataset({c: ("time", cols[c]) for c in names if c != "time_s"}, coords={"time_s": ("time", cols["time_s"])})
+        ds.attrs["title"] = "visor-mj full record of one run"
+        return annotate(ds)
 
 
 _LAST: dict = {}
