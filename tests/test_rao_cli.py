@@ -51,8 +51,39 @@ def test_table_and_plot(tmp_path, capsys):
     png = tmp_path / "rao.png"
     assert main(["rao", str(WIGLEY), "--speed-kn", "2", "--lambda-over-l", "1", "2", "--plot", str(png)]) == 0
     out = capsys.readouterr().out
-    assert "heave_m_m" in out and "pitch_deg_m" in out
+    assert "heave_m_m" in out and "pitch_rad_m" in out
     assert png.stat().st_size > 1000 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_pitch_is_in_rad_per_m_in_the_json_the_table_and_the_plot(capsys):
+    """One unit for pitch everywhere (was deg/m in the table and plot, rad/m in the JSON).
+    Long waves: the ship follows the wave slope, |pitch| -> k = omega^2/g rad per m of amplitude."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from visor_mj.cli import rao
+
+    args = ["--speed-kn", "0", "--lambda-over-l", "15", "30"]
+    d = run_json(capsys, *args)
+    k = np.array(d["omega"]) ** 2 / G
+    np.testing.assert_allclose(d["pitch_amp"], k, rtol=0.03)
+    assert main(["rao", str(WIGLEY), *args]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    head = next(i for i, l in enumerate(lines) if l.split()[:1] == ["omega_rad_s"])
+    col = lines[head].split().index("pitch_rad_m")
+    table = np.array([float(l.split()[col]) for l in lines[head + 1:]])
+    np.testing.assert_allclose(table, d["pitch_amp"], atol=6e-6)     # printed with 5 decimals
+    fig = rao.rao_figure(plt, "w", 0.0, 180.0, d)
+    try:
+        ax = fig.axes[1]
+        assert "rad/m" in ax.get_ylabel() and "deg" not in ax.get_ylabel()
+        y = ax.lines[0].get_ydata()
+        o = np.argsort(d["omega"])
+        np.testing.assert_allclose(y, np.array(d["pitch_amp"])[o], rtol=1e-12)
+    finally:
+        plt.close(fig)
 
 
 @pytest.mark.parametrize("edit, needle", [

@@ -117,10 +117,10 @@ def run(args) -> int:
           f"heading {args.heading:g} deg; {r.formulation}, {r.meta['sections']} sections")
     print(f"volume {hs.volume_m3:.4g} m3, LCB {hs.lcb_m:.4g} m from AP, Awp {hs.awp_m2:.4g} m2")
     print(f"{'omega_rad_s':>11} {'omega_e_rad_s':>13} {'lambda/L':>8} {'heave_m_m':>9} {'phase_deg':>9} "
-          f"{'pitch_deg_m':>11} {'phase_deg':>9}")
+          f"{'pitch_rad_m':>11} {'phase_deg':>9}")
     for i in range(omega.size):
         print(f"{omega[i]:11.4f} {out['omega_e'][i]:13.4f} {lol[i]:8.3f} {out['heave_amp'][i]:9.4f} "
-              f"{out['heave_phase_deg'][i]:9.1f} {math.degrees(out['pitch_amp'][i]):11.4f} "
+              f"{out['heave_phase_deg'][i]:9.1f} {out['pitch_amp'][i]:11.5f} "
               f"{out['pitch_phase_deg'][i]:9.1f}")
     return 0
 
@@ -131,13 +131,24 @@ def _plot(path, name, speed, heading, out):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from ..fileio import atomic_savefig
+
+    fig = rao_figure(plt, name, speed, heading, out)
+    try:
+        atomic_savefig(fig, path, dpi="figure", label="--plot")
+    finally:
+        plt.close(fig)
+
+
+def rao_figure(plt, name, speed, heading, out):
+    """Amplitudes and phases of the JSON ``out`` against omega, in the JSON's units (pitch rad/m)."""
     w = np.array(out["omega"])
     o = np.argsort(w)
     fig, ax = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
     ax[0, 0].plot(w[o], np.array(out["heave_amp"])[o], "o-")
     ax[0, 0].set_ylabel("heave (m/m)")
-    ax[0, 1].plot(w[o], np.degrees(np.array(out["pitch_amp"]))[o], "o-")
-    ax[0, 1].set_ylabel("pitch (deg/m)")
+    ax[0, 1].plot(w[o], np.array(out["pitch_amp"])[o], "o-")
+    ax[0, 1].set_ylabel("pitch (rad/m, bow up)")
     ax[1, 0].plot(w[o], np.array(out["heave_phase_deg"])[o], "o-")
     ax[1, 0].set_ylabel("heave phase (deg)")
     ax[1, 1].plot(w[o], np.array(out["pitch_phase_deg"])[o], "o-")
@@ -146,9 +157,4 @@ def _plot(path, name, speed, heading, out):
         a.set_xlabel("wave frequency omega (rad/s)")
     fig.suptitle(f"{name}: V = {speed:.2f} m/s, heading {heading:g} deg (strip theory)")
     fig.tight_layout()
-    from ..fileio import atomic_savefig
-
-    try:
-        atomic_savefig(fig, path, dpi="figure", label="--plot")
-    finally:
-        plt.close(fig)
+    return fig
