@@ -136,7 +136,7 @@ def test_campaign_levels_tables_json_and_resume(tmp_path, two_cases):
         assert (out / f).stat().st_size > 5000
     # App. 1 also for the highest peak of every 6 h run (VALC106 §4)
     runs_app1 = sorted(p.name for p in out.glob("app1_01_head15_hs4.0_t8.0_run*.png"))
-    assert runs_app1 == [f"app1_01_head15_hs4.0_t8.0_run{r}.png" for r in range(1, 7)]
+    assert runs_app1 == [f"app1_01_head15_hs4.0_t8.0_run{r}.png" for r in range(6)]   # as run<r>.npz
     # resume: nothing is simulated again, same numbers
     sim2 = FakeSim()
     doc2 = campaign.run_campaign(two_cases, out, hours=6.0, runs=6, progress=False, simulate=sim2,
@@ -148,6 +148,36 @@ def test_campaign_levels_tables_json_and_resume(tmp_path, two_cases):
     campaign.run_campaign(two_cases[:1], out, hours=1.0, runs=2, progress=False, simulate=sim3,
                           n_boot=10, loader=fake_loader, log=lambda m: None, figures=False)
     assert sim3.calls == [0, 1]
+
+
+def test_figures_number_the_runs_from_zero_like_the_files_and_seeds(two_cases):
+    """run r in a figure is run<r>.npz / windows_run<r>.nc and sea.seeds[r] (was r + 1 in figures)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    spec = two_cases[0]
+    sim = FakeSim()
+    sc = fake_loader(spec, 1.0, 6)
+    wins = [(r, sim(sc, run=r).windows) for r in range(6)]
+    best = max(range(6), key=lambda r: float(wins[r][1]["fz_kN"].max()))
+    assert best != 0
+    figs = []
+    try:
+        figs.append(campaign.plot_time_history(plt, wins, spec))
+        assert f"(run {best}, " in figs[-1]._suptitle.get_text()
+        figs.append(campaign.plot_time_history(plt, [(3, wins[3][1])], spec))    # the demo's call
+        assert "(run 3, " in figs[-1]._suptitle.get_text()
+        runs = [{"peaks": sim(sc, run=r).peaks, "minima": {}, "run": r} for r in (0, 2, 5)]
+        levels = {"fz_kN": {"edges": np.linspace(-600, 2000, 11), "counts": np.arange(10), "hours": 1.0}}
+        figs.append(campaign.plot_distributions(plt, runs, spec, levels))
+        labels = figs[-1].axes[1].get_legend_handles_labels()[1]
+        assert labels == ["run 0", "run 2", "run 5"]
+        assert any("of run 0" in t for t in figs[-1].axes[2].get_legend_handles_labels()[1])
+    finally:
+        for f in figs:
+            plt.close(f)
 
 
 def test_interrupted_campaign_resumes_and_leaves_no_partial_files(tmp_path, two_cases):

@@ -662,10 +662,11 @@ def load_case_levels(out: Path, spec: CaseSpec) -> dict:
 
 
 def load_case_runs(out: Path, spec: CaseSpec) -> list[dict]:
-    """The saved runs of a case (per-encounter maxima/minima and info)."""
+    """The saved runs of a case (per-encounter maxima/minima and info; ``run``: the 0-based index
+    of the file ``run<r>.npz``, the index of the scenario's seeds)."""
     cdir = Path(out) / "cases" / spec.name
-    return [d for d in (_load_run(p) for p in sorted(cdir.glob("run*.npz"),
-                                                      key=lambda p: int(p.stem[3:]))) if d]
+    loaded = ((int(p.stem[3:]), _load_run(p)) for p in sorted(cdir.glob("run*.npz"), key=lambda p: int(p.stem[3:])))
+    return [dict(d, run=r) for r, d in loaded if d]
 
 
 def load_case_windows(out: Path, spec: CaseSpec):
@@ -925,7 +926,7 @@ def write_figures(cases: Sequence[CaseSpec], rows: list[dict], out: Path) -> lis
                     for run, ds in wins:
                         fig = plot_time_history(plt, [(run, ds)], s)
                         if fig is not None:
-                            p = out / f"app1_{s.name}_run{run + 1}.png"
+                            p = out / f"app1_{s.name}_run{run}.png"
                             _atomic_savefig(fig, p)
                             written.append(p)
                             plt.close(fig)
@@ -1011,7 +1012,7 @@ def plot_time_history(plt, wins, spec: CaseSpec):
     a2.set_xlabel("time [s]")
     a2.legend(fontsize=7, loc="upper left")
     a1.set_xlim(t[i] - 8, t[i] + 6)
-    fig.suptitle(f"{spec.label}\nhighest F_Z = {d['fz_kN'][i]:,.0f} kN (run {run + 1}, "
+    fig.suptitle(f"{spec.label}\nhighest F_Z = {d['fz_kN'][i]:,.0f} kN (run {run}, "
                  f"t = {t[i]:.2f} s), VALC106 App. 1 style", fontsize=10)
     fig.tight_layout()
     return fig
@@ -1044,7 +1045,7 @@ def plot_distributions(plt, runs: list[dict], spec: CaseSpec, levels: dict | Non
     if "fz_kN" in pk:
         for d_i, d in enumerate(runs):
             x, P = stats.exceedance(d["peaks"]["fz_kN"])
-            ax.semilogy(x, P, lw=0.8, label=f"run {d_i + 1}")
+            ax.semilogy(x, P, lw=0.8, label=f"run {d.get('run', d_i)}")
         ax.set_xlabel("F_Z per-encounter maximum [kN]")
         ax.set_ylim(1e-5, 1)
         ax.legend(fontsize=6, ncol=2)
@@ -1056,7 +1057,7 @@ def plot_distributions(plt, runs: list[dict], spec: CaseSpec, levels: dict | Non
             e = np.asarray(lv["edges"])
             c = np.asarray(lv["counts"], dtype=float)
             ax.stairs(c / (c.sum() * np.diff(e)), e,
-                      label=f"levels (all samples, first {lv['hours']:g} h of run 1)")
+                      label=f"levels (all samples, first {lv['hours']:g} h of run 0)")
         ax.set_yscale("log")
         ax.set_xlabel("F_Z [kN]")
         ax.set_ylabel("probability density [1/kN]")
