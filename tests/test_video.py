@@ -158,3 +158,68 @@ def test_failure_event_selection_and_captions():
         video.pick_window(_Res(ds, []), "failure", 10.0)
     with pytest.raises(VisorInputError, match="--event"):
         video.pick_window(_Res(ds, []), "biggest", 10.0)
+
+
+def test_reported_max_f_z_is_the_simulated_peak_whatever_the_fps():
+    """The summary's max F_Z is the event's own (simulation time step), not the frames' maximum,
+    which falls short of a sharp peak by an amount that changes with --fps (issue 14, item 5)."""
+    from visor_mj.cli import video
+
+    t = np.arange(0.0, 60.0, 0.01)
+    fz = 2500.0 * np.exp(-((t - 30.004) / 0.08) ** 2) - 588.4      # a 0.1 s impact between frames
+    series = {"time_s": t, "fz_kN": fz}
+    tc = float(t[np.argmax(fz)])
+    reported, framed = set(), set()
+    for fps in (3, 5, 10, 30):
+        fs = video.frame_series(series, tc, 10.0, fps)
+        reported.add(video.event_peak(series, fs["time_s"][0], fs["time_s"][-1]))
+        framed.add(round(float(np.max(fs["fz_kN"])), 6))
+    assert reported == {float(fz.max())}
+    assert len(framed) == 4 and max(framed) < fz.max()              # the old number moved with fps
+    # only the clip counts: a larger value outside it is not this event's
+    fz2 = fz.copy()
+    fz2[t < 5.0] = 9000.0
+    fs = video.frame_series({"time_s": t, "fz_kN": fz2}, tc, 10.0, 5)
+    assert video.event_peak({"time_s": t, "fz_kN": fz2}, fs["time_s"][0], fs["time_s"][-1]) == fz.max()
+
+
+def test_arrow_scale_in_the_caption_is_the_drawn_one():
+    import re
+
+    from visor_mj.cli import video
+
+    view = render.View()
+    legend = render.arrow_legend(view)
+    kn = float(re.search(r"1 m = ([\d,.]+) kN", legend).group(1).replace(",", ""))
+    tip = render.arrow_tip(np.zeros(3), np.array([0.0, 0.0, kn * 1e3]), view)
+    assert np.linalg.norm(tip) == pytest.approx(1.0, rel=5e-3)      # 1 m drawn for the legend's kN
+    other = render.View(arrow_m_per_MN=2.0)
+    kn2 = float(re.search(r"1 m = ([\d,.]+) kN", render.arrow_legend(other)).group(1).replace(",", ""))
+    assert kn2 == pytest.approx(500.0)
+    s = _series(n=3)
+    caps = video.captions(s, [], ("atlantic",), legend=legend)
+    assert all(c.splitlines()[-1] == legend for c in caps)
+
+
+def test_video_cli_summary_does_not_depend_on_fps(backend, tmp_path, capsys):
+    import re
+
+    import xarray as xr
+
+    from visor_mj.cli import build_parser
+    from visor_mj.cli import video
+
+    def sim(sc, run=0, progress=False):
+        s = _series(n=200, t0=50.0, dt=0.05)
+        s["fz_kN"] = 3000 * np.exp(-((s["time_s"] - 55.0) / 0.3) ** 2) - 588.4
+        return _Res(xr.Dataset({k: (("window", "time"), [v]) for k, v in s.items()}), [])
+
+    sc = tmp_path / "sc.toml"
+    sc.write_text("[run]\nhours = 0.01\nruns = 1\n")
+    got = []
+    for fps in (3, 4):
+        args = build_parser().parse_args(["video", str(sc), "--seconds", "2", "--fps", str(fps), "--width", "32",
+                                          "--height", "32", "--out", str(tmp_path / f"e{fps}.mp4"), "--quiet"])
+        assert video.main(args, simulate=sim) == 0
+        got.append(float(re.search(r"max F_Z (-?\d+) kN", capsys.readouterr().err).group(1)))
+    assert got == [round(3000 - 588.4)] * 2

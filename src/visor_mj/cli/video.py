@@ -13,7 +13,9 @@ Simulate one run of SCENARIO.toml, pick an event (the largest F_Z, or the first 
 and render it off screen with MuJoCo (MUJOCO_GL=egl, else osmesa, chosen automatically): the
 hull and the visor in their simulated pose, the incident wave surface around the bow, arrows
 for the hydrodynamic load (cyan), the hinge reaction (green) and the lock forces (orange), and a
-caption with the time, F_Z, the opening moment and the lock states. With low lock capacities
+caption with the time, F_Z, the opening moment, the lock states and the arrow scale. The summary
+line gives the event's largest F_Z from the simulation's own time steps (not from the frames, so
+it does not depend on --fps). With low lock capacities
 ([visor] lock_capacity_kN) the video shows the failure sequence and the visor opening.
 """
 
@@ -116,8 +118,20 @@ def frame_series(series: dict, t_centre: float, seconds: float, fps: int, slow: 
     return out
 
 
-def captions(fs: dict, events: list, lock_names) -> list[str]:
-    """Per-frame caption: time, F_Z, opening moment, hinge force and the lock states."""
+def event_peak(series: dict, t0: float, t1: float, channel: str = "fz_kN") -> float:
+    """Largest ``channel`` of the simulated ``series`` (its own time step) over ``t0 <= t <= t1``.
+
+    The clip's F_Z maximum as simulated: the frames sample the series at ``--fps``, and their
+    maximum would fall short of the peak by an amount that changes with the frame rate."""
+    t = np.asarray(series["time_s"], float)
+    v = np.asarray(series[channel], float)
+    sel = np.isfinite(t) & (t >= t0) & (t <= t1) & np.isfinite(v)
+    return float(v[sel].max()) if sel.any() else float("nan")
+
+
+def captions(fs: dict, events: list, lock_names, legend: str | None = None) -> list[str]:
+    """Per-frame caption: time, F_Z, opening moment, hinge force, the lock states (and ``legend``,
+    the arrow scale, as a last line)."""
     caps = []
     failed_at = {}
     for e in events or []:
@@ -133,7 +147,8 @@ def captions(fs: dict, events: list, lock_names) -> list[str]:
         caps.append(f"t = {t:8.2f} s   F_Z = {g('fz_kN', i):7.0f} kN   "
                     f"opening moment = {g('opening_moment_kNm', i):8.0f} kNm\n"
                     f"hinge F_Z = {g('hinge_fz_kN', i):6.0f} kN   opening angle = "
-                    f"{0.0 if not np.isfinite(ang) else ang:5.1f} deg\n" + "   ".join(locks))
+                    f"{0.0 if not np.isfinite(ang) else ang:5.1f} deg\n" + "   ".join(locks)
+                    + ("" if legend is None else "\n" + legend))
     return caps
 
 
@@ -177,10 +192,13 @@ def main(args, simulate=None) -> int:
         if err > 0.05:
             print(f"video: warning: the drawn wave differs from the run's eta_m at the visor by "
                   f"{err:.2f} m (components not reproduced)", file=sys.stderr)
+    view = render.View()
     track = render.track_from_series(model, info, fs, wave=eta,
-                                     captions=captions(fs, res.events, info.lock_names))
-    render.write_video(model, track, args.out, args.width, args.height, args.fps,
+                                     captions=captions(fs, res.events, info.lock_names,
+                                                       legend=render.arrow_legend(view)))
+    render.write_video(model, track, args.out, args.width, args.height, args.fps, view=view,
                        progress=not args.quiet, verbose=not args.quiet)
+    peak = event_peak(series, float(fs["time_s"][0]), float(fs["time_s"][-1]))
     print(f"wrote {args.out} ({len(fs['time_s'])} frames, {args.width}x{args.height} @ {args.fps} fps; "
-          f"event at t = {tc:.2f} s, max F_Z {np.nanmax(fs['fz_kN']):.0f} kN)", file=sys.stderr)
+          f"event at t = {tc:.2f} s, max F_Z {peak:.0f} kN at the simulation's time step)", file=sys.stderr)
     return 0

@@ -38,7 +38,8 @@ import numpy as np
 from ..errors import VisorInputError
 from ..fileio import atomic_path
 
-__all__ = ["select_backend", "Arrow", "Track", "render_frames", "write_video", "RenderError"]
+__all__ = ["select_backend", "Arrow", "Track", "View", "arrow_tip", "arrow_legend", "render_frames",
+           "write_video", "RenderError"]
 
 
 class RenderError(VisorInputError):
@@ -195,6 +196,18 @@ def _wave_tiles(scene, wave, t, centre, view: View) -> None:
         scene.ngeom += 1
 
 
+def arrow_tip(origin, force_N, view: View | None = None) -> np.ndarray:
+    """End point (m) of the arrow drawn for ``force_N`` (N) from ``origin``: ``arrow_m_per_MN`` m per MN."""
+    view = view or View()
+    return np.asarray(origin, dtype=float) + np.asarray(force_N, dtype=float) / 1e6 * view.arrow_m_per_MN
+
+
+def arrow_legend(view: View | None = None) -> str:
+    """The arrow scale for the caption, e.g. ``"arrows: 1 m = 167 kN (6 m per MN)"``."""
+    view = view or View()
+    return f"arrows: 1 m = {1e3 / view.arrow_m_per_MN:,.0f} kN ({view.arrow_m_per_MN:g} m per MN)"
+
+
 def _arrows(scene, arrows: list[Arrow], i: int, view: View) -> None:
     import mujoco
 
@@ -204,7 +217,7 @@ def _arrows(scene, arrows: list[Arrow], i: int, view: View) -> None:
         if not np.isfinite(mag) or mag < 1e3 or scene.ngeom >= scene.maxgeom:   # < 1 kN: none
             continue
         p0 = np.asarray(a.origin[i], dtype=float)
-        p1 = p0 + f / 1e6 * view.arrow_m_per_MN
+        p1 = arrow_tip(p0, f, view)
         g = scene.geoms[scene.ngeom]
         mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_ARROW, np.zeros(3), np.zeros(3),
                             np.eye(3).ravel(), np.array(a.rgba, dtype=np.float32))
