@@ -7,12 +7,13 @@ and writes a figure (load history of the largest event, App. 1 style, and the ex
 """
 from __future__ import annotations
 
-import argparse
 import time
 from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
+
+from .helpfmt import DefaultsHelpFormatter
 
 
 def register(sub) -> None:
@@ -24,7 +25,7 @@ def register(sub) -> None:
                      "strip-theory motions, visor loads, MuJoCo hinge and lock reactions, per-encounter "
                      "statistics. Prints a summary table and writes a figure. The full 36 h reproduction "
                      "is `visor-mj reproduce --cases base`."),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=DefaultsHelpFormatter,
     )
     p.add_argument("--hours", type=float, default=1.0, help="simulated time, h")
     p.add_argument("--run", type=int, default=0, help="which of the six base seeds (0-5)")

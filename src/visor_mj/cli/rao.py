@@ -1,7 +1,6 @@
 """``visor-mj rao``: heave and pitch RAOs of an offsets-defined hull (strip theory, STF 1970)."""
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import sys
@@ -11,6 +10,7 @@ import numpy as np
 
 from ..errors import VisorInputError
 from ..constants import G, KNOT  # noqa: F401
+from .helpfmt import DefaultsHelpFormatter
 
 
 
@@ -26,12 +26,13 @@ def register(subparsers) -> None:
             "Phases are the phase lead relative to the wave crest at the CG's station (VALC106 eq. 4). "
             "lambda/L uses L = Lpp."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=DefaultsHelpFormatter,
     )
     p.add_argument("offsets", help="offsets TOML file (format: README, 'Hull, hydrostatics and strip-theory motions')")
     sp = p.add_mutually_exclusive_group()
     sp.add_argument("--speed-kn", type=float, default=None, help="ship speed, knots (default 0)")
-    sp.add_argument("--froude", type=float, default=None, help="ship speed as Froude number V / sqrt(g Lpp)")
+    sp.add_argument("--froude", type=float, default=None, help="ship speed as Froude number V / sqrt(g Lpp), instead of --speed-kn "
+                                                                   "(default: not used)")
     p.add_argument("--heading", type=float, default=180.0,
                    help="wave direction relative to the ship's +x, degrees (180 head seas, 150 bow seas)")
     fr = p.add_mutually_exclusive_group(required=True)
@@ -49,7 +50,7 @@ def register(subparsers) -> None:
                    help="zero speed only: add the 3-D interaction of the sections (unified slender-body theory, "
                         "Newman 1978) to the added mass, damping and diffraction force")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
-    p.add_argument("--plot", metavar="FILE.png", help="save amplitude and phase plots to this file")
+    p.add_argument("--plot", metavar="FILE.png", help="save amplitude and phase plots to this file (default: no plot)")
     p.set_defaults(func=run)
 
 

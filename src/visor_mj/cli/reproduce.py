@@ -1,9 +1,10 @@
 """``visor-mj reproduce``: the VALC106 campaign (Table 4.1 cases, Tables 5.1/4.2, figures)."""
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
+
+from .helpfmt import RawDescriptionDefaultsHelpFormatter
 
 DESCRIPTION = """\
 Run the VALC106 campaign: the 11 cases of Table 4.1 (models/estonia/cases/*.toml), each six runs
@@ -19,7 +20,7 @@ and Hs trends. An interrupted run resumes the finished runs and cases from --out
 def register(subparsers) -> None:
     p = subparsers.add_parser(
         "reproduce", help="run the VALC106 Table 4.1 campaign and write tables and figures",
-        description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter)
+        description=DESCRIPTION, formatter_class=RawDescriptionDefaultsHelpFormatter)
     p.add_argument("--cases", nargs="+", default=["all"], metavar="CASE",
                    help="case names (e.g. 01_head15_hs4.0_t8.0), numbers 1-11, 'base', 'all' "
                         "(default) or paths to scenario TOMLs")
@@ -30,14 +31,13 @@ def register(subparsers) -> None:
     p.add_argument("--out", type=Path, default=Path("reproduce-out"), metavar="DIR",
                    help="output folder (default ./reproduce-out); finished work there is reused")
     p.add_argument("--json", type=Path, default=None, metavar="FILE",
-                   help="also write the per-case summary as JSON to FILE")
+                   help="also write the per-case summary as JSON to FILE (default: no JSON file)")
     p.add_argument("--no-figures", action="store_true", help="write the tables only")
     p.add_argument("--list", action="store_true", help="list the cases and exit")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     p.add_argument("--workers", type=int, default=1, metavar="N",
                    help="worker processes per case for its runs, forked from one prepared simulator "
-                        "(threads on other systems than Linux); same results bit for bit. On a "
-                        "2-core machine 2 workers take the 36 h of runs from 8.0 to 4.8 s")
+                        "(threads on other systems than Linux); same results bit for bit")
     p.set_defaults(func=main)
 
 

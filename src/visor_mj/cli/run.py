@@ -8,6 +8,7 @@ from pathlib import Path
 
 from ..errors import VisorInputError
 from ..fileio import atomic_path, atomic_write_text
+from .helpfmt import RawDescriptionDefaultsHelpFormatter
 
 DESCRIPTION = """\
 Simulate a scenario (TOML, schema in visor_mj.scenario) with the MuJoCo hull-visor-lock model:
@@ -20,12 +21,12 @@ only with output.full_series = true); and summary.json (events, metadata, versio
 
 def register(subparsers):
     p = subparsers.add_parser("run", help="simulate a scenario file (visor loads, hinge and lock forces)",
-                              description=DESCRIPTION, formatter_class=__import__("argparse").RawDescriptionHelpFormatter)
+                              description=DESCRIPTION, formatter_class=RawDescriptionDefaultsHelpFormatter)
     p.add_argument("scenario", help="scenario TOML file")
     p.add_argument("--out", required=True, help="output folder (created if missing)")
-    p.add_argument("--method", choices=("fast", "exact"), default=None, help="override run.method")
-    p.add_argument("--runs", type=int, default=None, help="simulate only the first N runs")
-    p.add_argument("--hours", type=float, default=None, help="override run.hours (hours per run)")
+    p.add_argument("--method", choices=("fast", "exact"), default=None, help="override run.method (default: the scenario's)")
+    p.add_argument("--runs", type=int, default=None, help="simulate only the first N runs (default: all the scenario's runs)")
+    p.add_argument("--hours", type=float, default=None, help="override run.hours, hours per run (default: the scenario's)")
     p.add_argument("--workers", type=int, default=1, metavar="N",
                    help="simulate the runs on N worker processes forked from one prepared simulator "
                         "(threads on other systems than Linux); same results bit for bit (default 1)")

@@ -1,13 +1,13 @@
 """``visor-mj sea``: the irregular sea at a point of the moving frame (VALC106 §3.1)."""
 from __future__ import annotations
 
-import argparse
 import json
 import math
 
 import numpy as np
 
 from ..errors import VisorInputError, require_finite, require_positive
+from .helpfmt import DefaultsHelpFormatter
 
 
 def register(sub) -> None:
@@ -18,11 +18,13 @@ def register(sub) -> None:
             "Synthesise a long-crested irregular sea (VALC106 eq. 1-3) and report its statistics at a "
             "point (x, y) of the frame moving with the ship: encounters per 24 h (zero up-crossings of "
             "eta), measured Hs (4 std) and the mean encounter period."),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=DefaultsHelpFormatter,
     )
     p.add_argument("--hs", type=float, default=4.0, help="significant wave height Hs, m")
-    p.add_argument("--t0", type=float, default=None, help="modal (peak) period T0, s (default 8)")
-    p.add_argument("--t1", type=float, default=None, help="mean period T1 = 2 pi m0/m1, s (instead of --t0)")
+    p.add_argument("--t0", type=float, default=None,
+                   help="modal (peak) period T0, s (default 8 unless --t1 is given)")
+    p.add_argument("--t1", type=float, default=None,
+                   help="mean period T1 = 2 pi m0/m1, s, instead of --t0 (default: not used)")
     p.add_argument("--speed-kn", type=float, default=15.0, help="ship speed, knots")
     p.add_argument("--heading", type=float, default=180.0,
                    help="wave direction relative to the ship's course, deg (180 head seas, 150 bow seas)")
@@ -36,7 +38,8 @@ def register(sub) -> None:
     p.add_argument("--dt", type=float, default=0.05, help="time step of the record, s")
     p.add_argument("--json", action="store_true", help="print one JSON object to stdout")
     p.add_argument("--plot", metavar="FILE.png", default=None,
-                   help="write a figure: a short time history and the spectrum with the drawn components")
+                   help="write a figure: a short time history and the spectrum with the drawn components "
+                        "(default: no figure)")
     p.set_defaults(func=run)
 
 

@@ -1,9 +1,10 @@
 """``visor-mj sspa``: the VALC106 §5.2 comparison with a model-test measurement."""
 from __future__ import annotations
 
-import argparse
 import json
 import sys
+
+from .helpfmt import RawDescriptionDefaultsHelpFormatter
 
 DESCRIPTION = """\
 Compare with a model test (VALC106 §5.1-5.2): simulate the condition, then give the simulated
@@ -20,7 +21,7 @@ Example (SSPA Estonia model, head seas, 15 kn):
 def register(subparsers) -> None:
     p = subparsers.add_parser("sspa", help="model-test comparison of VALC106 §5.2",
                               description=DESCRIPTION,
-                              formatter_class=argparse.RawDescriptionHelpFormatter)
+                              formatter_class=RawDescriptionDefaultsHelpFormatter)
     p.add_argument("--heading", type=float, default=180.0, metavar="DEG",
                    help="wave heading, deg (180 head seas, 150 bow seas)")
     p.add_argument("--speed-kn", type=float, default=15.0, metavar="KN", help="ship speed, kn")
@@ -28,15 +29,16 @@ def register(subparsers) -> None:
     p.add_argument("--t0", type=float, required=True, metavar="S", help="modal period, s")
     p.add_argument("--measurement-s", type=float, required=True, metavar="S",
                    help="duration of the model-test measurement (full scale), s")
-    p.add_argument("--spectrum", default="jonswap", choices=("jonswap", "issc"))
+    p.add_argument("--spectrum", default="jonswap", choices=("jonswap", "issc"), help="wave spectrum")
     p.add_argument("--bow-wave-m", type=float, default=None, metavar="M",
                    help="nominal bow wave, m (default: the speed table; +0.33 m trim correction)")
-    p.add_argument("--hours-per-run", type=float, default=6.0, metavar="H")
-    p.add_argument("--runs", type=int, default=6, metavar="N")
+    p.add_argument("--hours-per-run", type=float, default=6.0, metavar="H", help="simulated hours per run")
+    p.add_argument("--runs", type=int, default=6, metavar="N",
+                   help="number of runs, on the first N of the six VALC106 base seeds")
     p.add_argument("--weight-kN", type=float, default=600.0, metavar="KN",
                    help="visor weight added to the simulated force (VALC106: 0.6 MN)")
     p.add_argument("--json", nargs="?", const="-", default=None, metavar="FILE",
-                   help="print (or write to FILE) the result as JSON")
+                   help="print (or write to FILE) the result as JSON (default: a text summary only)")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     p.set_defaults(func=main)
 

@@ -1,43 +1,47 @@
 """``visor-mj video``: off-screen MuJoCo video of a visor load event."""
 from __future__ import annotations
 
-import argparse
 import math
 import sys
 from pathlib import Path
 
 import numpy as np
 
+from .helpfmt import RawDescriptionDefaultsHelpFormatter
+
 DESCRIPTION = """\
 Simulate one run of SCENARIO.toml, pick an event (the largest F_Z, or the first lock failure)
 and render it off screen with MuJoCo (MUJOCO_GL=egl, else osmesa, chosen automatically): the
 hull and the visor in their simulated pose, the incident wave surface around the bow, arrows
 for the hydrodynamic load (cyan), the hinge reaction (green) and the lock forces (orange), and a
-caption with the time, F_Z, the opening moment, the lock states and the arrow scale. The summary
-line gives the event's largest F_Z from the simulation's own time steps (not from the frames, so
-it does not depend on --fps). With low lock capacities
-([visor] lock_capacity_kN) the video shows the failure sequence and the visor opening.
+caption with the time, F_Z, the opening moment, the lock states and the arrow scale. With low
+lock capacities ([visor] lock_capacity_kN) the video shows the failure sequence and the visor
+opening. The summary line gives the event's largest F_Z from the simulation's own time steps
+(not from the frames, so it does not depend on --fps).
 """
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("video", help="render an event to MP4 off screen",
                               description=DESCRIPTION,
-                              formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("scenario", type=Path, metavar="SCENARIO.toml")
+                              formatter_class=RawDescriptionDefaultsHelpFormatter)
+    p.add_argument("scenario", type=Path, metavar="SCENARIO.toml", help="scenario TOML file")
     p.add_argument("--event", default="max", metavar="EVENT",
                    help="'max' (largest F_Z, default) or 'failure' (first lock failure)")
     p.add_argument("--seconds", type=float, default=20.0, help="video length, s (simulated time)")
-    p.add_argument("--out", type=Path, default=Path("visor_event.mp4"), metavar="FILE.mp4")
-    p.add_argument("--width", type=int, default=1280)
-    p.add_argument("--height", type=int, default=720)
-    p.add_argument("--fps", type=int, default=30)
-    p.add_argument("--run", type=int, default=0, help="which run of the scenario (base seed)")
+    p.add_argument("--out", type=Path, default=Path("visor_event.mp4"), metavar="FILE.mp4",
+                   help="output video file")
+    p.add_argument("--width", type=int, default=1280, help="frame width, pixels (even, for H.264)")
+    p.add_argument("--height", type=int, default=720, help="frame height, pixels (even, for H.264)")
+    p.add_argument("--fps", type=int, default=30, help="frames per second of the video")
+    p.add_argument("--run", type=int, default=0,
+                   help="which run of the scenario, 0-based (its base seed is sea.seeds[RUN])")
     p.add_argument("--hours", type=float, default=None,
-                   help="simulate only this many hours of the run to find the event")
+                   help="simulate only this many hours of the run to find the event "
+                        "(default: the scenario's run.hours)")
     p.add_argument("--slow", type=float, default=1.0,
                    help="slow-motion factor (2: the video lasts twice the simulated time)")
-    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--quiet", action="store_true", help="no progress bars or backend messages")
     p.set_defaults(func=main)
 
 

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import VisorInputError
+from .helpfmt import DefaultsHelpFormatter
 
 
 def register(subparsers):
@@ -15,6 +16,7 @@ def register(subparsers):
         help="bow visor geometry, hydrostatic and added-mass tables, plot",
         description="Bow visor tools: build the draught tables (exact clipping hydrostatics and "
                     "capytaine added mass/damping, VALC106 §3.3.1) and plot them like VALC106 Fig. 3.5.",
+        formatter_class=DefaultsHelpFormatter,
     )
     sub = p.add_subparsers(dest="visor_command", metavar="ACTION")
     t = sub.add_parser(
@@ -24,19 +26,25 @@ def register(subparsers):
                     "clipping at 0.1 m steps; m33, b33, m11 with capytaine (needs the 'bem' extra) at "
                     "f = 0.172, 0.208, 0.263 Hz, largest value kept. Without --mesh the parametric "
                     "MV Estonia visor is used.",
+        formatter_class=DefaultsHelpFormatter,
     )
     t.add_argument("--mesh", type=Path, default=None,
                    help="user visor mesh (STL/OBJ/PLY, metres, hull frame: x from AP, z above baseline; closed "
-                        "with its back bulkhead)")
+                        "with its back bulkhead; default: the parametric MV Estonia visor)")
     t.add_argument("--out", type=Path, default=None, help="output folder (default: models/estonia; with --mesh: ./visor_tables)")
     t.add_argument("--coarse", action="store_true", help="coarse panels: quick, about 1 %% less accurate")
-    t.add_argument("--n", type=int, default=None, help="panel resolution n (about 10 n^2 panels per draught)")
+    from ..bem import COARSE_N, DEFAULT_N
+
+    t.add_argument("--n", type=int, default=None,
+                   help=f"panel resolution n, about 10 n^2 panels per draught (default: {DEFAULT_N}; "
+                        f"{COARSE_N} with --coarse)")
     t.set_defaults(func=_tables)
     pl = sub.add_parser(
         "plot",
         help="plot volume, m33/rho and b33 against draught (Fig. 3.5)",
         description="Plot the displaced volume, m33/rho and b33 of the visor against draught, "
                     "in the manner of VALC106 Fig. 3.5.",
+        formatter_class=DefaultsHelpFormatter,
     )
     pl.add_argument("file", type=Path, help="output image (PNG/PDF/SVG)")
     pl.add_argument("--tables", type=Path, default=None, help="visor_hydro.csv (default: the shipped one)")
