@@ -137,7 +137,7 @@ def print_table(title, omega, we, rs, rb):
               f"{deg(rb[0][i]):6.0f} | {XB * abs(rs[1][i]):7.3f} {XB * abs(rb[1][i]):7.3f} {deg(rs[1][i]):6.0f} "
               f"{deg(rb[1][i]):6.0f} | {abs(xs[i]):6.3f} {abs(xbm[i]):6.3f} {abs(xbm[i]) / abs(xs[i]):5.2f}"
               f" {deg(xs[i]):6.0f} {deg(xbm[i]):6.0f}")
-    print("  (units: |R3| m/m, x_b|R5| m/m, phases deg lead on the crest at the CG, |xr| m/m; s = strip, "
+    print("  (units: |R3| m/m, x_b|R5| m/m, phases deg lag behind the crest at the CG, |xr| m/m; s = strip, "
           "b = capytaine BEM)")
 
 

@@ -330,3 +330,28 @@ def test_wigley_a33_approaches_3d_bem_as_frequency_grows():
     gap = np.abs(1 - a_strip / a_bem)
     assert np.all(np.diff(gap) < 0)
     assert gap[-1] < 0.10
+
+
+def test_a_positive_rao_argument_is_a_phase_lag_as_documented():
+    """xi = Re[R A exp(-i omega_e t)]: with arg R > 0 the response peaks arg R / omega_e *after* the
+    wave crest at the origin, a lag. The docstrings said "phase lead" (issue 14, item 7)."""
+    import visor_mj.strip as strip
+    from visor_mj.cli import build_parser
+    from visor_mj import seastate as ss
+
+    comps = ss.draw_components("jonswap", 4.0, 8.0, n=1, seed=3)
+    V, mu = 7.7, math.pi
+    we = float(comps.encounter(V, mu)[0])
+    alpha = 0.6
+    t = np.arange(0.0, 2 * 2 * math.pi / we, 1e-3)
+    eta, _, _ = ss.wave_kinematics(comps, t, x=0.0, y=0.0, speed_mps=V, heading_rad=mu)
+    xi, _, _ = ss.response_kinematics(comps, np.array([np.exp(1j * alpha)]), t, V, mu)
+    t_crest = t[np.argmax(eta[: t.size // 2])]
+    later = t >= t_crest
+    t_peak = t[later][np.argmax(xi[later][: t.size // 2])]
+    assert t_peak - t_crest == pytest.approx(alpha / we, abs=2e-3)   # after the crest: a lag
+    for doc in (strip.__doc__, strip.RAOResult.__doc__):
+        assert "phase lag" in doc and "phase lead" not in doc
+    subs = next(a for a in build_parser()._actions if a.__class__.__name__ == "_SubParsersAction")
+    desc = subs.choices["rao"].description
+    assert "phase lag" in desc and "lead" not in desc

@@ -2,7 +2,9 @@
 
 Conventions: docs/conventions.md. Moving frame, origin on the calm waterplane at the CG's station,
 x forward, z up; heave positive up, pitch positive **bow up**; time dependence exp(-i omega_e t);
-RAO phases are the phase lead relative to the wave crest at the origin (VALC106 eq. 4).
+RAO phases are the phase lag behind the wave crest at the origin (VALC106 eq. 4): in
+xi = |R| a cos(-omega_e t + eps + alpha) a positive alpha = arg R puts the response's maximum
+alpha / omega_e after the crest's.
 
 The chain, all vectorised over sections x frequencies:
 
@@ -788,11 +790,12 @@ class RAOResult:
     """Heave and pitch response of a ship in regular waves (strip theory; ``formulation`` says which).
 
     Arrays have the shape of ``omega``. heave (m/m) and pitch (rad/m, bow up) are complex: their
-    argument is the phase lead relative to the wave crest at the moving-frame origin (VALC106 eq. 4),
-    time dependence exp(-i omega_e t). Coefficients are about the CG's station (moving frame):
-    a33 (kg), b33 (kg/s), a35 / a53 (kg m), b35 / b53 (kg m/s), a55 (kg m^2), b55 (kg m^2/s);
-    exciting force x3 (N per m of wave amplitude) and moment x5 (N m per m, bow-up positive),
-    ``x3_fk`` / ``x5_fk`` their Froude–Krylov parts.
+    argument is the phase lag behind the wave crest at the moving-frame origin (VALC106 eq. 4),
+    time dependence exp(-i omega_e t): xi = |R| a cos(-omega_e t + eps + arg R), so a positive
+    argument is a response peaking arg R / omega_e after the crest. Coefficients are about the CG's
+    station (moving frame): a33 (kg), b33 (kg/s), a35 / a53 (kg m), b35 / b53 (kg m/s), a55 (kg m^2),
+    b55 (kg m^2/s); exciting force x3 (N per m of wave amplitude) and moment x5 (N m per m, bow-up
+    positive), ``x3_fk`` / ``x5_fk`` their Froude–Krylov parts.
     """
 
     omega: np.ndarray

@@ -23,7 +23,8 @@ def register(subparsers) -> None:
             "(Salvesen-Tuck-Faltinsen 1970 or ordinary strip theory; Lewis or close-fit sections; "
             "Ursell-Tasai multipoles; VALC106 §2.3, §3.2); at zero speed optionally with the 3-D "
             "interaction of unified theory (--unified). "
-            "Phases are the phase lead relative to the wave crest at the CG's station (VALC106 eq. 4). "
+            "Phases are the phase lag behind the wave crest at the CG's station (VALC106 eq. 4; "
+            "positive: the motion peaks after the crest). "
             "lambda/L uses L = Lpp."
         ),
         formatter_class=DefaultsHelpFormatter,
