@@ -72,3 +72,20 @@ def test_too_fine_user_mesh_is_refused_with_a_one_line_error():
 
     with pytest.raises(VisorInputError, match="max_panels"):
         bem.wetted_trimesh(visor_mesh(), 15.0, n=5)
+
+
+def test_capytaine_license_is_stated_as_the_installed_package_has_it():
+    """pyproject.toml and bem's docstring said GPL-3.0; capytaine 3.x is Apache-2.0 (issue 14, item 8)."""
+    import importlib.metadata as md
+    from pathlib import Path
+
+    meta = md.metadata("capytaine")
+    assert int(meta["Version"].split(".")[0]) >= 3
+    declared = [meta.get("License-Expression") or "", (meta.get("License") or "")[:40]]
+    declared += [c for c in meta.get_all("Classifier") or [] if c.startswith("License ::")]
+    assert any("Apache" in d for d in declared) and not any("GPL" in d for d in declared), declared
+    pyproject = (Path(__file__).resolve().parents[1] / "pyproject.toml").read_text()
+    capy = [line for line in pyproject.splitlines() if line.startswith("#") and "capytaine" in line]
+    for text in capy + [bem.__doc__]:
+        assert "GPL" not in text
+    assert any("Apache-2.0" in line for line in capy) and "Apache-2.0" in bem.__doc__

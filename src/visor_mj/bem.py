@@ -5,7 +5,7 @@ depth, zero speed, linear free-surface condition, oscillation frequencies f = 0.
 0.263 Hz, keeping the largest value over them. A lid on the interior waterplane suppresses the
 irregular frequencies (the first one of the full visor is close to 0.263 Hz).
 
-capytaine (GPL-3.0) is an optional extra: ``pip install -e '.[bem]'``. It is imported only inside
+capytaine (Apache-2.0 since 3.0) is an optional extra: ``pip install -e '.[bem]'``. It is imported only inside
 the functions here, so ``visor_mj`` imports without it; the shipped tables need it only to be
 regenerated (``python scripts/make_visor_tables.py``).
 """
