@@ -7,12 +7,13 @@ and writes a figure (load history of the largest event, App. 1 style, and the ex
 """
 from __future__ import annotations
 
-import argparse
 import time
 from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
+
+from .helpfmt import DefaultsHelpFormatter
 
 
 def register(sub) -> None:
@@ -24,7 +25,7 @@ def register(sub) -> None:
                      "strip-theory motions, visor loads, MuJoCo hinge and lock reactions, per-encounter "
                      "statistics. Prints a summary table and writes a figure. The full 36 h reproduction "
                      "is `visor-mj reproduce --cases base`."),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=DefaultsHelpFormatter,
     )
     p.add_argument("--hours", type=float, default=1.0, help="simulated time, h")
     p.add_argument("--run", type=int, default=0, help="which of the six base seeds (0-5)")
@@ -35,7 +36,8 @@ def register(sub) -> None:
 
 def run(a) -> int:
     from .. import stats
-    from ..campaign import atomic_write_text, check_writable, plot_exceedance, plot_time_history
+    from ..campaign import check_writable, plot_exceedance, plot_time_history
+    from ..fileio import atomic_savefig, atomic_write_text
     from ..errors import VisorInputError, require_positive
     from ..scenario import default_scenario
     from ..sim import simulate
@@ -86,10 +88,8 @@ def run(a) -> int:
 
     fig = plot_time_history(plt, [(a.run, res.windows)], SimpleNamespace(label="visor-mj demo: VALC106 base case"))
     figs = [out / "demo_load_history.png"]
-    from ..campaign import _atomic_savefig
-
     if fig is not None:
-        _atomic_savefig(fig, figs[0])
+        atomic_savefig(fig, figs[0])
         plt.close(fig)
     fig2, ax = plt.subplots(figsize=(7, 5))
     plot_exceedance(ax, fz, f"F_Z, {duration / 3600:.1f} h, seed {sc.sea.seeds[a.run]}")
@@ -98,7 +98,7 @@ def run(a) -> int:
            title="Base case: exceedance of the vertical visor load")
     ax.legend(fontsize=8)
     figs.append(out / "demo_exceedance.png")
-    _atomic_savefig(fig2, figs[1])
+    atomic_savefig(fig2, figs[1])
     plt.close(fig2)
     atomic_write_text(out / "demo_summary.txt", text + "\n")
     for f in figs:

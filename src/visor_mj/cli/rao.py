@@ -1,7 +1,6 @@
 """``visor-mj rao``: heave and pitch RAOs of an offsets-defined hull (strip theory, STF 1970)."""
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import sys
@@ -12,6 +11,7 @@ import numpy as np
 from ..errors import VisorInputError, require_heading
 from ..fileio import check_figure_path
 from ..constants import G, KNOT  # noqa: F401
+from .helpfmt import DefaultsHelpFormatter
 
 
 
@@ -24,15 +24,17 @@ def register(subparsers) -> None:
             "(Salvesen-Tuck-Faltinsen 1970 or ordinary strip theory; Lewis or close-fit sections; "
             "Ursell-Tasai multipoles; VALC106 §2.3, §3.2); at zero speed optionally with the 3-D "
             "interaction of unified theory (--unified). "
-            "Phases are the phase lead relative to the wave crest at the CG's station (VALC106 eq. 4). "
+            "Phases are the phase lag behind the wave crest at the CG's station (VALC106 eq. 4; "
+            "positive: the motion peaks after the crest). "
             "lambda/L uses L = Lpp."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=DefaultsHelpFormatter,
     )
     p.add_argument("offsets", help="offsets TOML file (format: README, 'Hull, hydrostatics and strip-theory motions')")
     sp = p.add_mutually_exclusive_group()
     sp.add_argument("--speed-kn", type=float, default=None, help="ship speed, knots (default 0)")
-    sp.add_argument("--froude", type=float, default=None, help="ship speed as Froude number V / sqrt(g Lpp)")
+    sp.add_argument("--froude", type=float, default=None, help="ship speed as Froude number V / sqrt(g Lpp), instead of --speed-kn "
+                                                                   "(default: not used)")
     p.add_argument("--heading", type=float, default=180.0,
                    help="wave direction relative to the ship's +x, degrees (180 head seas, 150 bow seas)")
     fr = p.add_mutually_exclusive_group(required=True)
@@ -50,7 +52,7 @@ def register(subparsers) -> None:
                    help="zero speed only: add the 3-D interaction of the sections (unified slender-body theory, "
                         "Newman 1978) to the added mass, damping and diffraction force")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
-    p.add_argument("--plot", metavar="FILE.png", help="save amplitude and phase plots to this file")
+    p.add_argument("--plot", metavar="FILE.png", help="save amplitude and phase plots to this file (default: no plot)")
     p.set_defaults(func=run)
 
 
@@ -119,10 +121,10 @@ def run(args) -> int:
           f"heading {args.heading:g} deg; {r.formulation}, {r.meta['sections']} sections")
     print(f"volume {hs.volume_m3:.4g} m3, LCB {hs.lcb_m:.4g} m from AP, Awp {hs.awp_m2:.4g} m2")
     print(f"{'omega_rad_s':>11} {'omega_e_rad_s':>13} {'lambda/L':>8} {'heave_m_m':>9} {'phase_deg':>9} "
-          f"{'pitch_deg_m':>11} {'phase_deg':>9}")
+          f"{'pitch_rad_m':>11} {'phase_deg':>9}")
     for i in range(omega.size):
         print(f"{omega[i]:11.4f} {out['omega_e'][i]:13.4f} {lol[i]:8.3f} {out['heave_amp'][i]:9.4f} "
-              f"{out['heave_phase_deg'][i]:9.1f} {math.degrees(out['pitch_amp'][i]):11.4f} "
+              f"{out['heave_phase_deg'][i]:9.1f} {out['pitch_amp'][i]:11.5f} "
               f"{out['pitch_phase_deg'][i]:9.1f}")
     return 0
 
@@ -133,13 +135,24 @@ def _plot(path, name, speed, heading, out):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from ..fileio import atomic_savefig
+
+    fig = rao_figure(plt, name, speed, heading, out)
+    try:
+        atomic_savefig(fig, path, dpi="figure", label="--plot")
+    finally:
+        plt.close(fig)
+
+
+def rao_figure(plt, name, speed, heading, out):
+    """Amplitudes and phases of the JSON ``out`` against omega, in the JSON's units (pitch rad/m)."""
     w = np.array(out["omega"])
     o = np.argsort(w)
     fig, ax = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
     ax[0, 0].plot(w[o], np.array(out["heave_amp"])[o], "o-")
     ax[0, 0].set_ylabel("heave (m/m)")
-    ax[0, 1].plot(w[o], np.degrees(np.array(out["pitch_amp"]))[o], "o-")
-    ax[0, 1].set_ylabel("pitch (deg/m)")
+    ax[0, 1].plot(w[o], np.array(out["pitch_amp"])[o], "o-")
+    ax[0, 1].set_ylabel("pitch (rad/m, bow up)")
     ax[1, 0].plot(w[o], np.array(out["heave_phase_deg"])[o], "o-")
     ax[1, 0].set_ylabel("heave phase (deg)")
     ax[1, 1].plot(w[o], np.array(out["pitch_phase_deg"])[o], "o-")
@@ -148,9 +161,4 @@ def _plot(path, name, speed, heading, out):
         a.set_xlabel("wave frequency omega (rad/s)")
     fig.suptitle(f"{name}: V = {speed:.2f} m/s, heading {heading:g} deg (strip theory)")
     fig.tight_layout()
-    try:
-        fig.savefig(path)
-    except OSError as exc:
-        raise VisorInputError(f"--plot: cannot write {path!r}: {exc.strerror}") from None
-    finally:
-        plt.close(fig)
+    return fig

@@ -7,7 +7,8 @@ import sys
 from pathlib import Path
 
 from ..errors import VisorInputError
-from ..fileio import atomic_path, output_folder
+from ..fileio import atomic_path, atomic_write_text, output_folder
+from .helpfmt import RawDescriptionDefaultsHelpFormatter
 
 DESCRIPTION = """\
 Simulate a scenario (TOML, schema in visor_mj.scenario) with the MuJoCo hull-visor-lock model:
@@ -22,12 +23,12 @@ that holds another scenario's output is refused.
 
 def register(subparsers):
     p = subparsers.add_parser("run", help="simulate a scenario file (visor loads, hinge and lock forces)",
-                              description=DESCRIPTION, formatter_class=__import__("argparse").RawDescriptionHelpFormatter)
+                              description=DESCRIPTION, formatter_class=RawDescriptionDefaultsHelpFormatter)
     p.add_argument("scenario", help="scenario TOML file")
     p.add_argument("--out", required=True, help="output folder (created if missing)")
-    p.add_argument("--method", choices=("fast", "exact"), default=None, help="override run.method")
-    p.add_argument("--runs", type=int, default=None, help="simulate only the first N runs")
-    p.add_argument("--hours", type=float, default=None, help="override run.hours (hours per run)")
+    p.add_argument("--method", choices=("fast", "exact"), default=None, help="override run.method (default: the scenario's)")
+    p.add_argument("--runs", type=int, default=None, help="simulate only the first N runs (default: all the scenario's runs)")
+    p.add_argument("--hours", type=float, default=None, help="override run.hours, hours per run (default: the scenario's)")
     p.add_argument("--workers", type=int, default=1, metavar="N",
                    help="simulate the runs on N worker processes forked from one prepared simulator "
                         "(threads on other systems than Linux); same results bit for bit (default 1)")
@@ -99,7 +100,7 @@ def _write_run(out: Path, i: int, res) -> dict:
             np.savez_compressed(f, peak_times_s=res.peak_times_s,
                                 **{f"max_{k}": v for k, v in res.peaks.items()},
                                 **{f"min_{k}": v for k, v in res.minima.items()})
-    win = res.windows.assign_attrs(seed=str(res.metadata["seed"]), mujoco=res.metadata["versions"]["mujoco"],
+    win = res.windows.assign_attrs(mujoco=res.metadata["versions"]["mujoco"],      # seed, run: set by the simulation
                                    visor_mj=res.metadata["versions"]["visor_mj"])
     _write_nc(win, out / f"windows_run{i}.nc")
     if res.series is not None:
@@ -112,8 +113,7 @@ def _write_run(out: Path, i: int, res) -> dict:
 
 def _write_summary(out: Path, scenario_dict: dict, entries: dict) -> None:
     summary = {"scenario": scenario_dict, "runs": [entries[i] for i in sorted(entries)]}
-    with atomic_path(out / SUMMARY) as tmp:
-        tmp.write_text(json.dumps(summary, indent=2, default=float) + "\n")
+    atomic_write_text(out / SUMMARY, json.dumps(summary, indent=2, default=float) + "\n")
 
 
 def main(args) -> int:

@@ -1,41 +1,47 @@
 """``visor-mj video``: off-screen MuJoCo video of a visor load event."""
 from __future__ import annotations
 
-import argparse
 import math
 import sys
 from pathlib import Path
 
 import numpy as np
 
+from .helpfmt import RawDescriptionDefaultsHelpFormatter
+
 DESCRIPTION = """\
 Simulate one run of SCENARIO.toml, pick an event (the largest F_Z, or the first lock failure)
 and render it off screen with MuJoCo (MUJOCO_GL=egl, else osmesa, chosen automatically): the
 hull and the visor in their simulated pose, the incident wave surface around the bow, arrows
 for the hydrodynamic load (cyan), the hinge reaction (green) and the lock forces (orange), and a
-caption with the time, F_Z, the opening moment and the lock states. With low lock capacities
-([visor] lock_capacity_kN) the video shows the failure sequence and the visor opening.
+caption with the time, F_Z, the opening moment, the lock states and the arrow scale. With low
+lock capacities ([visor] lock_capacity_kN) the video shows the failure sequence and the visor
+opening. The summary line gives the event's largest F_Z from the simulation's own time steps
+(not from the frames, so it does not depend on --fps).
 """
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("video", help="render an event to MP4 off screen",
                               description=DESCRIPTION,
-                              formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("scenario", type=Path, metavar="SCENARIO.toml")
+                              formatter_class=RawDescriptionDefaultsHelpFormatter)
+    p.add_argument("scenario", type=Path, metavar="SCENARIO.toml", help="scenario TOML file")
     p.add_argument("--event", default="max", metavar="EVENT",
                    help="'max' (largest F_Z, default) or 'failure' (first lock failure)")
     p.add_argument("--seconds", type=float, default=20.0, help="video length, s (simulated time)")
-    p.add_argument("--out", type=Path, default=Path("visor_event.mp4"), metavar="FILE.mp4")
-    p.add_argument("--width", type=int, default=1280)
-    p.add_argument("--height", type=int, default=720)
-    p.add_argument("--fps", type=int, default=30)
-    p.add_argument("--run", type=int, default=0, help="which run of the scenario (base seed)")
+    p.add_argument("--out", type=Path, default=Path("visor_event.mp4"), metavar="FILE.mp4",
+                   help="output video file")
+    p.add_argument("--width", type=int, default=1280, help="frame width, pixels (even, for H.264)")
+    p.add_argument("--height", type=int, default=720, help="frame height, pixels (even, for H.264)")
+    p.add_argument("--fps", type=int, default=30, help="frames per second of the video")
+    p.add_argument("--run", type=int, default=0,
+                   help="which run of the scenario, 0-based (its base seed is sea.seeds[RUN])")
     p.add_argument("--hours", type=float, default=None,
-                   help="simulate only this many hours of the run to find the event")
+                   help="simulate only this many hours of the run to find the event "
+                        "(default: the scenario's run.hours)")
     p.add_argument("--slow", type=float, default=1.0,
                    help="slow-motion factor (2: the video lasts twice the simulated time)")
-    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--quiet", action="store_true", help="no progress bars or backend messages")
     p.set_defaults(func=main)
 
 
@@ -116,8 +122,20 @@ def frame_series(series: dict, t_centre: float, seconds: float, fps: int, slow: 
     return out
 
 
-def captions(fs: dict, events: list, lock_names) -> list[str]:
-    """Per-frame caption: time, F_Z, opening moment, hinge force and the lock states."""
+def event_peak(series: dict, t0: float, t1: float, channel: str = "fz_kN") -> float:
+    """Largest ``channel`` of the simulated ``series`` (its own time step) over ``t0 <= t <= t1``.
+
+    The clip's F_Z maximum as simulated: the frames sample the series at ``--fps``, and their
+    maximum would fall short of the peak by an amount that changes with the frame rate."""
+    t = np.asarray(series["time_s"], float)
+    v = np.asarray(series[channel], float)
+    sel = np.isfinite(t) & (t >= t0) & (t <= t1) & np.isfinite(v)
+    return float(v[sel].max()) if sel.any() else float("nan")
+
+
+def captions(fs: dict, events: list, lock_names, legend: str | None = None) -> list[str]:
+    """Per-frame caption: time, F_Z, opening moment, hinge force, the lock states (and ``legend``,
+    the arrow scale, as a last line)."""
     caps = []
     failed_at = {}
     for e in events or []:
@@ -133,7 +151,8 @@ def captions(fs: dict, events: list, lock_names) -> list[str]:
         caps.append(f"t = {t:8.2f} s   F_Z = {g('fz_kN', i):7.0f} kN   "
                     f"opening moment = {g('opening_moment_kNm', i):8.0f} kNm\n"
                     f"hinge F_Z = {g('hinge_fz_kN', i):6.0f} kN   opening angle = "
-                    f"{0.0 if not np.isfinite(ang) else ang:5.1f} deg\n" + "   ".join(locks))
+                    f"{0.0 if not np.isfinite(ang) else ang:5.1f} deg\n" + "   ".join(locks)
+                    + ("" if legend is None else "\n" + legend))
     return caps
 
 
@@ -179,10 +198,13 @@ def main(args, simulate=None) -> int:
         if err > 0.05:
             print(f"video: warning: the drawn wave differs from the run's eta_m at the visor by "
                   f"{err:.2f} m (components not reproduced)", file=sys.stderr)
+    view = render.View()
     track = render.track_from_series(model, info, fs, wave=eta,
-                                     captions=captions(fs, res.events, info.lock_names))
-    render.write_video(model, track, args.out, args.width, args.height, args.fps,
+                                     captions=captions(fs, res.events, info.lock_names,
+                                                       legend=render.arrow_legend(view)))
+    render.write_video(model, track, args.out, args.width, args.height, args.fps, view=view,
                        progress=not args.quiet, verbose=not args.quiet)
+    peak = event_peak(series, float(fs["time_s"][0]), float(fs["time_s"][-1]))
     print(f"wrote {args.out} ({len(fs['time_s'])} frames, {args.width}x{args.height} @ {args.fps} fps; "
-          f"event at t = {tc:.2f} s, max F_Z {np.nanmax(fs['fz_kN']):.0f} kN)", file=sys.stderr)
+          f"event at t = {tc:.2f} s, max F_Z {peak:.0f} kN at the simulation's time step)", file=sys.stderr)
     return 0
