@@ -65,7 +65,7 @@ from .loads import (G, KNOT, LCG, RHO, STEADY_REFERENCE_DRAUGHT_M, STEADY_REFERE
                     TERM_KEYS, VISOR_MASS, X_B, FastTables, PressureTable, _clip_below, _coeffs, relative_motion,
                     trim_draught, visor_draught)
 
-__all__ = ["BowTablesLike", "RelativeFlowTable", "momentum_vector", "bow_loads", "IMPACT_MODES",
+__all__ = ["BowTablesLike", "BowCoefficients", "load_bow_coefficients", "RelativeFlowTable", "momentum_vector", "bow_loads", "IMPACT_MODES",
            "FROUDE_KRYLOV_MODES", "flow_coefficients"]
 
 #: ``impact``: the non-linear momentum terms always (VALC106) or only while the water rises.
@@ -89,6 +89,97 @@ class BowTablesLike(Protocol):
     hinge: tuple
 
     def coefficients(self, d) -> dict: ...
+
+
+#: The wetted-bow coefficients of the visor panels (``python scripts/make_bow_tables.py``).
+BOW_TABLE_CSV = "visor_bow_hydro.csv"
+#: The table's columns: the largest over the VALC106 frequencies (f = 0.172, 0.208, 0.263 Hz) and
+#: the infinite-frequency (water-entry) limit. Moments are about the hinge axis of the table's
+#: provenance, positive opening (about −y).
+_COLS = {"a_z3": "a_z3_kg", "a_x3": "a_x3_kg", "a_t3": "a_theta3_kg_m", "b_z3": "b_z3_kg_s",
+         "b_x3": "b_x3_kg_s", "b_t3": "b_theta3_kg_m_s"}
+_INF = {"a_z3": "inf_a_z3_kg", "a_x3": "inf_a_x3_kg", "a_t3": "inf_a_theta3_kg_m"}
+
+
+class BowCoefficients:
+    """The wetted-bow coefficients as functions of the water level d (:class:`BowTablesLike`).
+
+    The linear terms A_k3 ξ̈r + B_k3 ξ̇r use the largest value over the VALC106 frequencies, as
+    VALC106 §3.3.1 does for m33 (the wave-frequency radiation). The impact terms take dA_k3/dz of
+    the **infinite-frequency** added mass: water entry is a high-frequency event, in which the free
+    surface acts as φ = 0 (von Karman 1929, Wagner 1932); dB_k3/dz comes from the frequency set
+    (B vanishes at infinite frequency). Each column is a monotone cubic (PCHIP) in d with its
+    analytic derivative; 0 below the lowest level, clamped above the highest. Moments are stored
+    about +y through ``hinge`` (the module's convention), converted from the table's opening-positive
+    moments.
+    """
+
+    def __init__(self, d, lin: dict, inf: dict, hinge):
+        from scipy.interpolate import PchipInterpolator
+
+        self.d = np.asarray(d, dtype=float)
+        if self.d.size < 4 or np.any(np.diff(self.d) <= 0):
+            raise VisorInputError("bow tables: d_m must have >= 4 strictly increasing levels")
+        self.z_low, self.z_top = float(self.d[0]), float(self.d[-1])
+        self.hinge = (float(hinge[0]), float(hinge[1]))
+        self._lin = {k: np.asarray(v, float) for k, v in lin.items()}
+        self._inf = {k: np.asarray(v, float) for k, v in inf.items()}
+        self._f = {k: PchipInterpolator(self.d, v) for k, v in self._lin.items()}
+        self._g = {k: PchipInterpolator(self.d, v).derivative() for k, v in self._inf.items()}
+        self._g.update({k: PchipInterpolator(self.d, v).derivative() for k, v in self._lin.items()
+                        if k.startswith("b_")})
+
+    @classmethod
+    def from_csv(cls, path=None) -> "BowCoefficients":
+        """Read the shipped table (default ``models/estonia/visor_bow_hydro.csv`` and its provenance)."""
+        import json
+        from pathlib import Path
+
+        from .paths import ESTONIA_DIR
+        from .visor import _read_csv
+
+        p = Path(path) if path is not None else ESTONIA_DIR / BOW_TABLE_CSV
+        cols = _read_csv(p, label="bow tables")
+        missing = [c for c in ["d_m", *_COLS.values(), *_INF.values()] if c not in cols]
+        if missing:
+            raise VisorInputError(f"bow tables: column(s) {', '.join(missing)} missing from {p.name}")
+        prov = p.with_name(p.stem + "_provenance.json")
+        try:
+            hinge = json.loads(prov.read_text())["hinge_point_m"]
+        except (OSError, ValueError, KeyError) as exc:
+            raise VisorInputError(f"bow tables: {prov.name} must give hinge_point_m ({exc})") from None
+        sign = {k: (-1.0 if k.endswith("t3") else 1.0) for k in _COLS}      # opening-positive -> +y
+        lin = {k: sign[k] * cols[c] for k, c in _COLS.items()}
+        inf = {k: sign[k] * cols[c] for k, c in _INF.items()}
+        return cls(cols["d_m"], lin, inf, (hinge[0], hinge[2]))
+
+    def moved_to(self, hinge) -> "BowCoefficients":
+        """The same coefficients with the moments taken about another hinge axis (x, z), hull frame:
+        M' = M + (h − h') × F."""
+        rx, rz = self.hinge[0] - float(hinge[0]), self.hinge[1] - float(hinge[1])
+        lin, inf = dict(self._lin), dict(self._inf)
+        for tab in (lin, inf):
+            for a in ("a", "b"):
+                if f"{a}_t3" in tab:
+                    tab[f"{a}_t3"] = tab[f"{a}_t3"] + rz * tab[f"{a}_x3"] - rx * tab[f"{a}_z3"]
+        return BowCoefficients(self.d, lin, inf, hinge)
+
+    def coefficients(self, d) -> dict:
+        d = np.asarray(d, dtype=float)
+        dc = np.clip(d, self.z_low, self.z_top)
+        wet = d > self.z_low
+        inside = wet & (d < self.z_top)
+        out = {}
+        for k, f in self._f.items():
+            out[k] = np.where(wet, f(dc), 0.0)
+        for k, g in self._g.items():
+            out["d" + k] = np.where(inside, g(dc), 0.0)
+        return out
+
+
+def load_bow_coefficients(path=None) -> BowCoefficients:
+    """The shipped wetted-bow coefficients (:meth:`BowCoefficients.from_csv`)."""
+    return BowCoefficients.from_csv(path)
 
 
 def momentum_vector(tables: BowTablesLike, d, xr, xr_t, xr_tt, impact: str = "always") -> dict:

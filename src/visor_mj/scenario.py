@@ -54,7 +54,8 @@ from typing import Any
 
 from .errors import VisorInputError, require_finite, require_heading, require_positive
 
-__all__ = ["SeaConfig", "ShipConfig", "RunConfig", "VisorConfig", "OutputConfig", "Scenario",
+__all__ = ["SeaConfig", "ShipConfig", "RunConfig", "VisorConfig", "OutputConfig", "PhysicsConfig", "Scenario",
+           "PRESETS", "CHOICES", "ATTACHMENT_CHOICES",
            "load_scenario", "default_scenario", "parse_scenario", "CHANNELS", "LOCK_NAMES"]
 
 #: Lock names (VisorAttachments.locks).
@@ -71,6 +72,9 @@ CHANNELS = (
 )
 
 _DEFAULT_CAP_KN = 80.0 * 9.80665  # 80 t per lock (VisorAttachments default)
+#: ``[visor] attachments``: "auto" (the reproduction's parametric hinges for load_model "valc106",
+#: the data file models/estonia/visor_attachments.toml for "bow"), "valc106", "shipped", or a file.
+ATTACHMENT_CHOICES = ("auto", "valc106", "shipped")
 #: A run must span at least this many encounter periods of the spectral peak.
 MIN_RUN_ENCOUNTERS = 2
 
@@ -117,6 +121,41 @@ class VisorConfig:
     lock_stiffness_MN_per_m: dict | None = None
     hinge_capacity_kN: float | None = None
     lock_failure: bool = True
+    load_model: str = "valc106"
+    impact: str = "always"
+    froude_krylov: str = "valc106"
+    orbital_flow: bool = True
+    attachments: str = "auto"
+
+
+@dataclass(frozen=True)
+class PhysicsConfig:
+    preset: str = "valc106"
+
+
+#: Presets (``[physics] preset``): the values they give to the keys of each section. A key given in
+#: the scenario overrides its preset. ``valc106`` is the reproduction of the 1995 report (the
+#: defaults of the dataclasses, bit for bit); ``physical`` the best physics this package has.
+PRESETS: dict[str, dict[str, dict]] = {
+    "valc106": {},
+    "physical": {
+        # the visor as part of the wetted bow, impact on water entry only, the incident wave once
+        "visor": {"load_model": "bow", "impact": "entry", "froude_krylov": "consistent"},
+    },
+}
+
+#: The allowed values of the scenario's choice keys, (section, key) -> values (the first is the default).
+CHOICES: dict[tuple[str, str], tuple[str, ...]] = {
+    ("sea", "spectrum"): ("jonswap", "issc"),
+    ("ship", "strip_formulation"): ("stf", "ordinary"),
+    ("ship", "sections"): ("lewis", "closefit"),
+    ("run", "method"): ("fast", "exact"),
+    ("visor", "horizontal_model"): ("pressure", "report", "vertical"),
+    ("visor", "load_model"): ("valc106", "bow"),
+    ("visor", "impact"): ("always", "entry"),
+    ("visor", "froude_krylov"): ("valc106", "consistent"),
+    ("physics", "preset"): tuple(PRESETS),
+}
 
 
 @dataclass(frozen=True)
@@ -137,6 +176,7 @@ class Scenario:
     run: RunConfig = field(default_factory=RunConfig)
     visor: VisorConfig = field(default_factory=VisorConfig)
     output: OutputConfig = field(default_factory=OutputConfig)
+    physics: PhysicsConfig = field(default_factory=PhysicsConfig)
     source: str | None = None
 
     @property
@@ -187,7 +227,7 @@ def default_scenario() -> Scenario:
     return Scenario()
 
 
-def _section(raw: dict, name: str, cls):
+def _section(raw: dict, name: str, cls, preset: dict | None = None):
     sec = raw.get(name, {})
     if not isinstance(sec, dict):
         raise VisorInputError(f"[{name}] must be a table")
@@ -195,15 +235,18 @@ def _section(raw: dict, name: str, cls):
     unknown = set(sec) - known
     if unknown:
         raise VisorInputError(f"unknown key(s) in [{name}]: {', '.join(sorted(unknown))}")
-    return replace(cls(), **sec)
+    return replace(cls(), **{**(preset or {}).get(name, {}), **sec})
 
 
 def parse_scenario(raw: dict, base_dir: Path | None = None, source: str | None = None) -> Scenario:
     """Build and validate a :class:`Scenario` from a parsed TOML dict."""
-    unknown = set(raw) - {"name", "sea", "ship", "run", "visor", "output"}
+    unknown = set(raw) - {"name", "sea", "ship", "run", "visor", "output", "physics"}
     if unknown:
         raise VisorInputError(f"unknown section(s) in scenario: {', '.join(sorted(unknown))}")
-    sea = _section(raw, "sea", SeaConfig)
+    physics = _section(raw, "physics", PhysicsConfig)
+    _choice("physics", "preset", physics.preset)
+    preset = PRESETS[physics.preset]
+    sea = _section(raw, "sea", SeaConfig, preset)
     if "seeds" in raw.get("sea", {}):
         seeds = raw["sea"]["seeds"]
         if isinstance(seeds, int):
@@ -212,29 +255,39 @@ def parse_scenario(raw: dict, base_dir: Path | None = None, source: str | None =
                                                            for s in seeds):
             raise VisorInputError("sea.seeds must be a list of integers")
         sea = replace(sea, seeds=tuple(seeds))
-    visor = _section(raw, "visor", VisorConfig)
+    visor = _section(raw, "visor", VisorConfig, preset)
     if "lock_capacity_kN" in raw.get("visor", {}):
         caps = dict(VisorConfig().lock_capacity_kN)
         caps.update(raw["visor"]["lock_capacity_kN"])
         visor = replace(visor, lock_capacity_kN=caps)
     if base_dir is not None:
         upd = {}
-        for k in ("tables", "mesh", "bow_wave_table", "steady_force_table"):
+        for k in ("tables", "mesh", "bow_wave_table", "steady_force_table", "attachments"):
             v = getattr(visor, k)
+            if k == "attachments" and v in ATTACHMENT_CHOICES:
+                continue
             if v is not None:
                 p = Path(v)
                 upd[k] = str(p if p.is_absolute() else (base_dir / p))
         visor = replace(visor, **upd)
     sc = Scenario(name=str(raw.get("name", source and Path(source).stem or "scenario")), sea=sea,
-                  ship=_section(raw, "ship", ShipConfig), run=_section(raw, "run", RunConfig),
-                  visor=visor, output=_section(raw, "output", OutputConfig), source=source)
+                  ship=_section(raw, "ship", ShipConfig, preset), run=_section(raw, "run", RunConfig, preset),
+                  visor=visor, output=_section(raw, "output", OutputConfig, preset), physics=physics,
+                  source=source)
     return _validate(sc)
 
 
+def _choice(section: str, key: str, value) -> None:
+    allowed = CHOICES[(section, key)]
+    v = value.lower() if isinstance(value, str) and key == "spectrum" else value
+    if v not in allowed:
+        raise VisorInputError(f"{section}.{key} must be one of {', '.join(repr(a) for a in allowed)}, got {value!r}")
+
+
 def _validate(sc: Scenario) -> Scenario:
+    for (section, key) in CHOICES:
+        _choice(section, key, getattr(getattr(sc, section), key))
     s = sc.sea
-    if not isinstance(s.spectrum, str) or s.spectrum.lower() not in ("jonswap", "issc"):
-        raise VisorInputError(f"sea.spectrum must be 'jonswap' or 'issc', got {s.spectrum!r}")
     require_positive("sea.hs", s.hs)
     require_positive("sea.t0", s.t0)
     require_positive("sea.omega_max", s.omega_max)
@@ -247,10 +300,6 @@ def _validate(sc: Scenario) -> Scenario:
     if sh.bow_wave_m is not None:
         require_positive("ship.bow_wave_m", sh.bow_wave_m, allow_zero=True)
     require_finite("ship.trim_correction_m", sh.trim_correction_m)
-    if sh.strip_formulation not in ("stf", "ordinary"):
-        raise VisorInputError(f"ship.strip_formulation must be 'stf' or 'ordinary', got {sh.strip_formulation!r}")
-    if sh.sections not in ("lewis", "closefit"):
-        raise VisorInputError(f"ship.sections must be 'lewis' or 'closefit', got {sh.sections!r}")
     if not isinstance(sh.unified, bool):
         raise VisorInputError(f"ship.unified must be true or false, got {sh.unified!r}")
     if sh.unified and sh.speed_kn > 0:
@@ -272,14 +321,9 @@ def _validate(sc: Scenario) -> Scenario:
                               f"{t_min / 3600:.2g} h ({t_min:.0f} s)")
     if isinstance(r.runs, bool) or not isinstance(r.runs, int) or r.runs < 1:
         raise VisorInputError(f"run.runs must be an integer >= 1, got {r.runs!r}")
-    if r.method not in ("fast", "exact"):
-        raise VisorInputError(f"run.method must be 'fast' or 'exact', got {r.method!r}")
     if len(s.seeds) < r.runs:
         raise VisorInputError(f"sea.seeds has {len(s.seeds)} seed(s) but run.runs = {r.runs}")
     v = sc.visor
-    if v.horizontal_model not in ("report", "pressure", "vertical"):
-        raise VisorInputError(
-            f"visor.horizontal_model must be 'report', 'pressure' or 'vertical', got {v.horizontal_model!r}")
     require_positive("visor.steady_force_scale", v.steady_force_scale, allow_zero=True)
     for k, val in v.lock_capacity_kN.items():
         if k not in LOCK_NAMES:
@@ -287,6 +331,14 @@ def _validate(sc: Scenario) -> Scenario:
         require_positive(f"visor.lock_capacity_kN.{k}", val)
     if not isinstance(v.lock_failure, bool):
         raise VisorInputError(f"visor.lock_failure must be true or false, got {v.lock_failure!r}")
+    if not isinstance(v.orbital_flow, bool):
+        raise VisorInputError(f"visor.orbital_flow must be true or false, got {v.orbital_flow!r}")
+    if v.load_model == "bow" and v.horizontal_model != "pressure":
+        raise VisorInputError(f"visor.horizontal_model = {v.horizontal_model!r} belongs to load_model 'valc106'; "
+                              "the 'bow' model integrates the pressure itself")
+    if not isinstance(v.attachments, str):
+        raise VisorInputError(f"visor.attachments must be {' | '.join(ATTACHMENT_CHOICES)} or a file, "
+                              f"got {v.attachments!r}")
     if v.lock_stiffness_MN_per_m is not None:
         for k, val in v.lock_stiffness_MN_per_m.items():
             if k not in LOCK_NAMES:
@@ -294,8 +346,10 @@ def _validate(sc: Scenario) -> Scenario:
             require_positive(f"visor.lock_stiffness_MN_per_m.{k}", val)
     if v.hinge_capacity_kN is not None:
         require_positive("visor.hinge_capacity_kN", v.hinge_capacity_kN)
-    for k in ("tables", "mesh", "bow_wave_table", "steady_force_table"):
+    for k in ("tables", "mesh", "bow_wave_table", "steady_force_table", "attachments"):
         p = getattr(v, k)
+        if k == "attachments" and p in ATTACHMENT_CHOICES:
+            continue
         if p is not None and not Path(p).exists():
             raise VisorInputError(f"visor.{k}: file not found: {p}")
     o = sc.output

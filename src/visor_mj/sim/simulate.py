@@ -66,6 +66,15 @@ class Kinematics:
     eta: tuple
     heave: tuple
     pitch: tuple
+    #: (u_x, w): the incident wave's orbital velocity at the visor, m/s (bow load model only)
+    flow: tuple | None = None
+
+    def sample(self, j: int) -> "Kinematics":
+        """The kinematics at sample ``j`` alone (arrays of length 1)."""
+        sl = slice(j, j + 1)
+        return Kinematics(self.t[sl], tuple(a[sl] for a in self.eta), tuple(a[sl] for a in self.heave),
+                          tuple(a[sl] for a in self.pitch),
+                          None if self.flow is None else tuple(a[sl] for a in self.flow))
 
 
 @dataclass
@@ -250,8 +259,8 @@ class Simulator:
         caps = {k: (v * 1e3 if scenario.visor.lock_failure else np.inf)
                 for k, v in scenario.visor.lock_capacity_kN.items()}
         if attachments is None:
-            from ..visor import VisorAttachments
-            attachments = VisorAttachments()
+            attachments = _attachments(scenario.visor)
+        self.attachments = attachments
         self.model, self.info, self.spec = build_model(attachments, lock_stiffness=stiff, lock_capacity=caps,
                                                        dt=self.dt, visual=False)
         self.info: ModelInfo
@@ -263,6 +272,8 @@ class Simulator:
         self.calm_draught = float(L.trim_draught(L.X_B_HULL))
         self.horizontal = scenario.visor.horizontal_model
         self.pressure = None
+        self.bow = None        # the wetted-bow coefficients (load_model "bow")
+        self.flow = None       # the relative-flow table (load_model "bow")
         if self.horizontal == "pressure":
             if scenario.visor.mesh:
                 from ..visor import validate_user_mesh
@@ -271,6 +282,12 @@ class Simulator:
                 from ..visor import visor_mesh
                 mesh = visor_mesh()
             self.pressure = L.PressureTable.from_mesh(mesh, tables.z_low, tables.z_top)
+            if scenario.visor.load_model == "bow":
+                from ..bowload import RelativeFlowTable, load_bow_coefficients
+                h = attachments.hinges["port"]
+                self.bow = load_bow_coefficients().moved_to((h[0], h[2]))
+                self.flow = RelativeFlowTable.from_mesh(mesh, tables.z_low, tables.z_top,
+                                                        ref=self.pressure.ref).calibrated()
         self.chunk_n = max(1, int(round(chunk_s / self.dt)))
         self.fast_chunk = 16384
         self.nthread = int(nthread or os.environ.get("VISOR_MJ_THREADS", 1))
@@ -341,13 +358,18 @@ class Simulator:
         we = encounter_frequency(comps.omega, self.speed, self.mu)
         r3, r5 = self._transfer(comps.omega)
         xb = L.X_B
-        return we, {"eta": A * np.exp(1j * k * xb * math.cos(self.mu)), "heave": np.asarray(r3) * A,
-                    "pitch": np.asarray(r5) * A}
+        coeffs = {"eta": A * np.exp(1j * k * xb * math.cos(self.mu)), "heave": np.asarray(r3) * A,
+                  "pitch": np.asarray(r5) * A}
+        if self.flow is not None and self.sc.visor.orbital_flow:
+            from ..bowload import flow_coefficients
+            coeffs.update(flow_coefficients(coeffs["eta"], comps.omega, self.mu))
+        return we, coeffs
 
     def kinematics(self, we, coeffs, t0: float, n: int, chunk: int | None = None):
         from ..seastate import synthesize
         for t, ch in synthesize(we, coeffs, self.dt, n, t0=t0, chunk=chunk or self.chunk_n):
-            yield Kinematics(t, ch["eta"], ch["heave"], ch["pitch"])
+            flow = (ch["u_x"][0], ch["w"][0]) if "u_x" in ch else None
+            yield Kinematics(t, ch["eta"], ch["heave"], ch["pitch"], flow)
 
     # ------------------------------------------------------------------ loads
     def loads(self, kin: Kinematics, theta=None, theta_t=None):
@@ -360,6 +382,12 @@ class Simulator:
             dz = rho[0] * np.sin(theta) + rho[2] * (np.cos(theta) - 1.0)
             dzt = (rho[0] * np.cos(theta) - rho[2] * np.sin(theta)) * theta_t
             eta = (eta[0] - dz, eta[1] - dzt, eta[2])
+        if self.bow is not None:
+            from ..bowload import bow_loads
+            v = self.sc.visor
+            return bow_loads(eta, kin.heave, kin.pitch, self.fast_tables, bow=self.bow, pressure=self.pressure,
+                             flow=self.flow, flow_velocity=kin.flow, speed_mps=self.speed, bow_wave_m=self.bow_wave,
+                             calm_draught_m=self.calm_draught, impact=v.impact, froude_krylov=v.froude_krylov)
         return L.visor_loads(eta, kin.heave, kin.pitch, self.fast_tables, speed_mps=self.speed,
                              bow_wave_m=self.bow_wave, calm_draught_m=self.calm_draught, steady=self.steady,
                              horizontal=self.horizontal, pressure=self.pressure)
@@ -380,15 +408,19 @@ class Simulator:
             ct, st = c, s
         else:
             ct, st = np.cos(psi + theta), np.sin(psi + theta)
+        groups = ("a", "b", "c") if "fx_c" in ld else ("a", "b")
         Fx = ld["fx_a"] + ld["fx_b"]
         Fz = ld["fz_a"] + ld["fz_b"]
+        if len(groups) == 3:
+            Fx = Fx + ld["fx_c"]
+            Fz = Fz + ld["fz_c"]
         h = inf.hinge_hull
-        if ld["px_a"] is ld["px_b"] and ld["pz_a"] is ld["pz_b"]:   # one point of application
+        if len(groups) == 2 and ld["px_a"] is ld["px_b"] and ld["pz_a"] is ld["pz_b"]:   # one point of application
             rx, rz = self._world(ct, st, (ld["px_a"] - h[0], ld["pz_a"] - h[2]))
             m_h = rx * Fz - rz * Fx
         else:
             m_h = 0.0
-            for g in ("a", "b"):
+            for g in groups:
                 rx, rz = self._world(ct, st, (ld[f"px_{g}"] - h[0], ld[f"pz_{g}"] - h[2]))
                 m_h = m_h + rx * ld[f"fz_{g}"] - rz * ld[f"fx_{g}"]
         cx, cz = self._world(ct, st, (inf.com_hull[0] - h[0], inf.com_hull[2] - h[2]))
@@ -547,8 +579,7 @@ class Simulator:
         fa, _ = self._sa["hinge_force"]
         for kin in self.kinematics(we, coeffs, t_start, n, chunk=min(n, 4096)):
             for j in range(kin.t.size):
-                kj = Kinematics(kin.t[j:j + 1], tuple(a[j:j + 1] for a in kin.eta),
-                                tuple(a[j:j + 1] for a in kin.heave), tuple(a[j:j + 1] for a in kin.pitch))
+                kj = kin.sample(j)
                 th, tht = float(d.qpos[2]), float(d.qvel[2])
                 ld = self.loads(kj, np.array([th]), np.array([tht]))
                 Fx, Fz, _, m_c, _ = self._hydro_wrench(kj, ld, th)
@@ -752,10 +783,11 @@ class Simulator:
     def _post_failure(self, we, coeffs, t_f, n_post, k, i0, method, active):
         """All locks failed at t_f: per-step MuJoCo loop with the visor free to open."""
         rows = self._step_loop(we, coeffs, t_f, max(n_post, 1))
+        flow = None if rows[0][0].flow is None else tuple(np.array([r[0].flow[j][0] for r in rows]) for j in range(2))
         kin = Kinematics(np.array([r[0].t[0] for r in rows]),
                          tuple(np.array([r[0].eta[j][0] for r in rows]) for j in range(3)),
                          tuple(np.array([r[0].heave[j][0] for r in rows]) for j in range(3)),
-                         tuple(np.array([r[0].pitch[j][0] for r in rows]) for j in range(3)))
+                         tuple(np.array([r[0].pitch[j][0] for r in rows]) for j in range(3)), flow)
         ld = {key: np.concatenate([np.atleast_1d(r[1][key]) for r in rows]) for key in rows[0][1]}
         Frx = np.array([r[2] for r in rows])
         Frz = np.array([r[3] for r in rows])
@@ -838,6 +870,17 @@ class Simulator:
 
 
 _LAST: dict = {}
+
+
+def _attachments(v):
+    """The attachment set of a scenario's ``[visor] attachments`` (see :data:`ATTACHMENT_CHOICES`)."""
+    from ..visor import VisorAttachments, load_attachments
+    choice = v.attachments
+    if choice == "auto":
+        choice = "shipped" if v.load_model == "bow" else "valc106"
+    if choice == "valc106":
+        return VisorAttachments()
+    return load_attachments(None if choice == "shipped" else choice)
 
 
 def _sim_key(scenario: Scenario):
