@@ -221,10 +221,11 @@ class Scenario:
         return _validate(replace(self, **kw))
 
 
-def default_scenario() -> Scenario:
+def default_scenario(preset: str | None = None) -> Scenario:
     """The VALC106 base case: head seas 180°, 15 kn, Hs 4.0 m, T0 8.0 s, JONSWAP, 20 components,
-    bow wave 1.0 m + 0.33 m trim correction, six 6 h runs at dt = 0.01 s."""
-    return Scenario()
+    bow wave 1.0 m + 0.33 m trim correction, six 6 h runs at dt = 0.01 s; with ``preset`` its
+    physics (:data:`PRESETS`)."""
+    return Scenario() if preset is None else parse_scenario({}, preset=preset)
 
 
 def _section(raw: dict, name: str, cls, preset: dict | None = None):
@@ -238,8 +239,14 @@ def _section(raw: dict, name: str, cls, preset: dict | None = None):
     return replace(cls(), **{**(preset or {}).get(name, {}), **sec})
 
 
-def parse_scenario(raw: dict, base_dir: Path | None = None, source: str | None = None) -> Scenario:
-    """Build and validate a :class:`Scenario` from a parsed TOML dict."""
+def parse_scenario(raw: dict, base_dir: Path | None = None, source: str | None = None,
+                   preset: str | None = None) -> Scenario:
+    """Build and validate a :class:`Scenario` from a parsed TOML dict.
+
+    ``preset`` (``[physics] preset``, see :data:`PRESETS`) replaces the file's preset: its values
+    fill the keys that the file does not give."""
+    if preset is not None:
+        raw = {**raw, "physics": {**raw.get("physics", {}), "preset": preset}}
     unknown = set(raw) - {"name", "sea", "ship", "run", "visor", "output", "physics"}
     if unknown:
         raise VisorInputError(f"unknown section(s) in scenario: {', '.join(sorted(unknown))}")
@@ -367,8 +374,8 @@ def _validate(sc: Scenario) -> Scenario:
     return sc
 
 
-def load_scenario(path) -> Scenario:
-    """Read a scenario TOML file (schema in the module docstring)."""
+def load_scenario(path, preset: str | None = None) -> Scenario:
+    """Read a scenario TOML file (schema in the module docstring); ``preset`` as :func:`parse_scenario`."""
     p = Path(path)
     if not p.is_file():
         raise VisorInputError(f"scenario file not found: {p}")
@@ -378,4 +385,4 @@ def load_scenario(path) -> Scenario:
         raise VisorInputError(f"scenario {p.name}: invalid TOML ({exc})") from None
     except UnicodeDecodeError:
         raise VisorInputError(f"scenario {p.name}: not a text file") from None
-    return parse_scenario(raw, base_dir=p.parent, source=str(p))
+    return parse_scenario(raw, base_dir=p.parent, source=str(p), preset=preset)

@@ -9,6 +9,7 @@ from pathlib import Path
 from ..errors import VisorInputError
 from ..fileio import atomic_path, atomic_write_text, output_folder
 from .helpfmt import RawDescriptionDefaultsHelpFormatter
+from .physics import add_physics_options, apply_load_model
 
 DESCRIPTION = """\
 Simulate a scenario (TOML, schema in visor_mj.scenario) with the MuJoCo hull-visor-lock model:
@@ -32,6 +33,7 @@ def register(subparsers):
     p.add_argument("--workers", type=int, default=1, metavar="N",
                    help="simulate the runs on N worker processes forked from one prepared simulator "
                         "(threads on other systems than Linux); same results bit for bit (default 1)")
+    add_physics_options(p)
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=main)
     return p
@@ -122,7 +124,7 @@ def main(args) -> int:
     from ..scenario import load_scenario
     from ..sim import Simulator
 
-    sc = load_scenario(args.scenario)
+    sc = apply_load_model(load_scenario(args.scenario, preset=args.preset), args)
     if args.hours is not None:
         sc = sc.with_(run={"hours": args.hours})
     if args.method is not None:

@@ -5,6 +5,7 @@ import json
 import sys
 
 from .helpfmt import RawDescriptionDefaultsHelpFormatter
+from .physics import add_physics_options
 
 DESCRIPTION = """\
 Compare with a model test (VALC106 §5.1-5.2): simulate the condition, then give the simulated
@@ -39,6 +40,7 @@ def register(subparsers) -> None:
                    help="visor weight added to the simulated force (VALC106: 0.6 MN)")
     p.add_argument("--json", nargs="?", const="-", default=None, metavar="FILE",
                    help="print (or write to FILE) the result as JSON (default: a text summary only)")
+    add_physics_options(p)
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     p.set_defaults(func=main)
 
@@ -46,6 +48,7 @@ def register(subparsers) -> None:
 def build_scenario(args):
     from ..errors import VisorInputError, require_heading, require_positive
     from ..scenario import default_scenario
+    from .physics import apply_load_model
 
     require_positive("--hs", args.hs)
     require_positive("--t0", args.t0)
@@ -54,7 +57,7 @@ def build_scenario(args):
     require_positive("--hours-per-run", args.hours_per_run)
     if args.runs < 1:
         raise VisorInputError(f"--runs must be >= 1, got {args.runs}")
-    sc = default_scenario()
+    sc = apply_load_model(default_scenario(preset=getattr(args, "preset", None)), args)
     if args.runs > len(sc.sea.seeds):
         raise VisorInputError(f"--runs must be <= {len(sc.sea.seeds)} (base seeds), got {args.runs}")
     return sc.with_(name="sspa", sea={"hs": args.hs, "t0": args.t0, "spectrum": args.spectrum},

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from .helpfmt import RawDescriptionDefaultsHelpFormatter
+from .physics import add_physics_options, apply_load_model
 
 DESCRIPTION = """\
 Simulate one run of SCENARIO.toml, pick an event (the largest F_Z, or the first lock failure)
@@ -41,6 +42,7 @@ def register(subparsers) -> None:
                         "(default: the scenario's run.hours)")
     p.add_argument("--slow", type=float, default=1.0,
                    help="slow-motion factor (2: the video lasts twice the simulated time)")
+    add_physics_options(p)
     p.add_argument("--quiet", action="store_true", help="no progress bars or backend messages")
     p.set_defaults(func=main)
 
@@ -167,7 +169,7 @@ def main(args, simulate=None) -> int:
             raise VisorInputError(f"--{k} must be >= 1, got {getattr(args, k)}")
     if args.out.suffix.lower() not in (".mp4", ".m4v", ".mov", ".mkv"):
         raise VisorInputError(f"--out must be a video file (.mp4), got {args.out}")
-    sc = load_scenario(args.scenario)
+    sc = apply_load_model(load_scenario(args.scenario, preset=getattr(args, "preset", None)), args)
     if not 0 <= args.run < sc.run.runs:
         raise VisorInputError(f"--run must be in 0..{sc.run.runs - 1}, got {args.run}")
     run_upd = {}
