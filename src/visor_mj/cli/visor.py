@@ -49,7 +49,40 @@ def register(subparsers):
     pl.add_argument("file", type=Path, help="output image (PNG/PDF/SVG)")
     pl.add_argument("--tables", type=Path, default=None, help="visor_hydro.csv (default: the shipped one)")
     pl.set_defaults(func=_plot)
+    a = sub.add_parser(
+        "attachments",
+        help="print the hinge and lock geometry, its sources, and its arm for the VALC106 §5.3 force",
+        description="Print the visor's hinges, locks and mass with the source of every number, and the arm "
+                    "about the hinge axis of the VALC106 §5.3 estimate of the total force (about 11.5 m above "
+                    "the baseline, normal to the stem; the report gives an arm of about 3 m). Both attachment "
+                    "sets: 'valc106' (the 1995 reproduction's parametric hinges) and the data file.",
+        formatter_class=DefaultsHelpFormatter,
+    )
+    a.add_argument("--file", type=Path, default=None,
+                   help="attachment data file (default: models/estonia/visor_attachments.toml)")
+    a.add_argument("--z", type=float, default=11.5, help="height of the force on the stem, m above baseline")
+    a.set_defaults(func=_attachments)
     p.set_defaults(func=lambda args: (p.print_help(), 0)[1])
+
+
+def _attachments(args):
+    from ..errors import require_finite
+    from ..visor import VisorAttachments, load_attachments, stem_normal_force_arm
+
+    z = require_finite("--z", args.z)
+    data = load_attachments(args.file)
+    print(f"{'':16s} {'valc106':>22s}   {'data file':>22s}   source (data file)")
+    legacy = VisorAttachments()
+    rows = [("hinge (port)", legacy.hinges["port"], data.hinges["port"], "hinges")]
+    rows += [(f"lock {k}", legacy.locks[k], data.locks[k], f"locks.{k}") for k in data.locks]
+    for name, p0, p1, key in rows:
+        src = "; ".join(f"{c}: {data.sources.get(f'{key}.{c}_m', '')}" for c in "xz")
+        print(f"{name:16s} ({p0[0]:6.2f}, {p0[1]:5.2f}, {p0[2]:5.2f}) m   "
+              f"({p1[0]:6.2f}, {p1[1]:5.2f}, {p1[2]:5.2f}) m   {src}")
+    a0, a1 = stem_normal_force_arm(legacy, z), stem_normal_force_arm(data, z)
+    print(f"arm of the force normal to the stem at z = {z:g} m (VALC106 §5.3: about 3 m, opening):")
+    print(f"  valc106 hinges {a0:6.2f} m    data file {a1:6.2f} m")
+    return 0
 
 
 def _tables(args):
