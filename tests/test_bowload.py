@@ -10,6 +10,7 @@ import trimesh
 from visor_mj import bowload as B
 from visor_mj.errors import VisorInputError
 from visor_mj.loads import KNOT, STEADY_REFERENCE_N
+from visor_mj.loads import RHO as RHO_W
 from visor_mj.seastate import draw_components, synthesize
 
 
@@ -128,3 +129,54 @@ def test_the_point_of_application_reproduces_the_moment():
     got = (pz - 2.0) * fx - (px - 1.0) * fz
     assert got[0] == pytest.approx(7.0, rel=1e-12)
     assert (px[1], pz[1]) == (10.0, 8.0)
+
+
+@pytest.fixture(scope="module")
+def visor_model():
+    from visor_mj.loads import FastTables, PressureTable
+    from visor_mj.visor import load_tables, visor_mesh
+
+    tables = load_tables()
+    return FastTables(tables), PressureTable.from_mesh(visor_mesh(), tables.z_low, tables.z_top)
+
+
+def _still_ship(eta):
+    z = np.zeros_like(eta)
+    return (eta, z, z), (z, z, z), (z, z, z)
+
+
+@pytest.mark.parametrize("fk", ["valc106", "consistent"])
+def test_the_consistent_pressure_counts_the_incident_wave_once(visor_model, fk):
+    """A still ship under a wave crest: the water stands at d = T + η + h_bw on the visor. The
+    hydrostatic pressure to that surface alone gives Archimedes' force ρg∇(d) (the missing back
+    bulkhead is vertical); VALC106 adds ρgη A_wv on top (eq. 14), the incident wave twice."""
+    from visor_mj.loads import G, visor_loads
+
+    tables, pressure = visor_model
+    eta = np.array([2.0, 4.0, 6.0])
+    e, h, p = _still_ship(eta)
+    ld = visor_loads(e, h, p, tables, speed_mps=0.0, bow_wave_m=1.33, horizontal="pressure", pressure=pressure,
+                     froude_krylov=fk)
+    archimedes = RHO_W * G * tables.volume(ld["draught"])
+    fk_term = RHO_W * G * tables.waterplane_area(ld["draught"]) * eta
+    expect = archimedes if fk == "consistent" else archimedes + fk_term
+    np.testing.assert_allclose(ld["fz_a"], expect, rtol=0.01)
+    np.testing.assert_allclose(ld["f_froude_krylov"], 0.0 if fk == "consistent" else fk_term, rtol=1e-12)
+
+
+def test_impact_on_entry_in_the_valc106_model(visor_model):
+    from visor_mj.loads import visor_loads
+
+    tables, pressure = visor_model
+    n = 200
+    t = np.linspace(0, 10, n)
+    eta = (5.0 * np.sin(0.8 * t), 4.0 * np.cos(0.8 * t), -3.2 * np.sin(0.8 * t))
+    z = np.zeros(n)
+    kw = dict(speed_mps=7.7, bow_wave_m=1.33, horizontal="pressure", pressure=pressure)
+    a = visor_loads(eta, (z, z, z), (z, z, z), tables, impact="always", **kw)
+    b = visor_loads(eta, (z, z, z), (z, z, z), tables, impact="entry", **kw)
+    up = a["rel_velocity"] > 0
+    assert up.any() and (~up).any() and np.any(a["f_impact"][~up] != 0)
+    np.testing.assert_array_equal(b["f_impact"][up], a["f_impact"][up])
+    assert np.all(b["f_impact"][~up] == 0)
+    np.testing.assert_array_equal(b["f_radiation"], a["f_radiation"])

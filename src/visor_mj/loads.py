@@ -617,7 +617,8 @@ def vertical_terms(xr, xr_t, xr_tt, eta, heave_tt, pitch_tt, draught, tables, *,
 def visor_loads(eta, heave, pitch, tables, *, speed_mps: float, bow_wave_m: float,
                 calm_draught_m: float | None = None, x_b: float = X_B, mass: float = VISOR_MASS,
                 rho: float = RHO, g: float = G, steady=None, horizontal: str = "report",
-                pressure: PressureTable | None = None) -> dict:
+                pressure: PressureTable | None = None, impact: str = "always",
+                froude_krylov: str = "valc106") -> dict:
     """The visor load model of VALC106 eq. (5)-(15), §3.3.4 and §5.3, vectorised over time.
 
     Parameters
@@ -628,6 +629,11 @@ def visor_loads(eta, heave, pitch, tables, *, speed_mps: float, bow_wave_m: floa
     calm_draught_m : T(X_b), m (default: the Estonia trim line at X_b).
     steady : steady-force model (None: no steady force).  horizontal : "report" | "pressure".
     pressure : :class:`PressureTable` (required for ``horizontal="pressure"``).
+    impact : "always" (VALC106 eq. 15) | "entry": the impact term only while the water rises on
+        the visor (ξ̇r > 0; see :mod:`visor_mj.bowload`).
+    froude_krylov : "valc106" (eq. 14 on top of the hydrostatic pressure to the wave surface) |
+        "consistent": no separate Froude-Krylov term, so that the pressure ρg(d − z) is zero at
+        the free surface (the incident wave counted once; see :mod:`visor_mj.bowload`).
 
     Returns
     -------
@@ -665,6 +671,15 @@ def visor_loads(eta, heave, pitch, tables, *, speed_mps: float, bow_wave_m: floa
     cw = _coeffs(tables, dw, need_wc=need_wc)
     tw = vertical_terms(xw, xw1, xw2, ew, 0.0, 0.0, dw, tables, speed_mps=speed_mps, x_b=x_b, mass=mass,
                         rho=rho, g=g, steady=steady, coeffs=cw)
+    if impact == "entry":
+        tw["f_impact"] = tw["f_impact"] * (xw1 > 0.0)
+    elif impact != "always":
+        raise VisorInputError(f"impact must be 'always' or 'entry', got {impact!r}")
+    if froude_krylov == "consistent":
+        tw["f_froude_krylov"] = np.zeros_like(tw["f_froude_krylov"])
+        ew = np.zeros_like(ew)            # no ρgη in the pressure integral either
+    elif froude_krylov != "valc106":
+        raise VisorInputError(f"froude_krylov must be 'valc106' or 'consistent', got {froude_krylov!r}")
     fa = tw["f_hydrostatic"] + tw["f_froude_krylov"]
     fb = tw["f_radiation"] + tw["f_impact"] + tw["f_steady"]
     (bcx, bcz), (wcx, wcz) = cw[6], cw[7]

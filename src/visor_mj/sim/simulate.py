@@ -388,9 +388,11 @@ class Simulator:
             return bow_loads(eta, kin.heave, kin.pitch, self.fast_tables, bow=self.bow, pressure=self.pressure,
                              flow=self.flow, flow_velocity=kin.flow, speed_mps=self.speed, bow_wave_m=self.bow_wave,
                              calm_draught_m=self.calm_draught, impact=v.impact, froude_krylov=v.froude_krylov)
+        v = self.sc.visor
         return L.visor_loads(eta, kin.heave, kin.pitch, self.fast_tables, speed_mps=self.speed,
                              bow_wave_m=self.bow_wave, calm_draught_m=self.calm_draught, steady=self.steady,
-                             horizontal=self.horizontal, pressure=self.pressure)
+                             horizontal=self.horizontal, pressure=self.pressure, impact=v.impact,
+                             froude_krylov=v.froude_krylov)
 
     # ------------------------------------------------------------------ geometry helpers
     def _world(self, psi_c, psi_s, p_rel):
@@ -731,6 +733,11 @@ class Simulator:
             "steady_force": getattr(self.steady, "source", str(self.steady)),
             "steady_coefficient": getattr(self.steady, "coefficient", None),
             "bow_wave_total_m": self.bow_wave, "horizontal_model": self.horizontal,
+            "load_model": self.sc.visor.load_model, "impact": self.sc.visor.impact,
+            "froude_krylov": self.sc.visor.froude_krylov,
+            "relative_flow_coefficient": None if self.flow is None else self.flow.coefficient,
+            "hinge_hull_m": self.info.hinge_hull.tolist(),
+            "lock_direction_hull": dict(zip(self.info.lock_names, self.info.lock_dir_hull.tolist())),
             "failed_at_s": None if failure is None else float(failure[0].t[failure[2]]),
             # with a hinge capacity: the time the swinging visor tore off its hinges (run ends there)
             "visor_lost_at_s": lost_at,
