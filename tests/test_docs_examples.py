@@ -141,14 +141,10 @@ def test_readme_starts_with_the_setup_commands():
 
 
 def test_scenario_schema_is_the_modules():
-    """docs/user/scenarios.md shows the schema of visor_mj.scenario's docstring, line for line."""
-    import textwrap
-
+    """docs/user/scenarios.md shows the schema that visor_mj.scenario generates, line for line."""
     from visor_mj import scenario
 
-    doc = scenario.__doc__
-    block = doc[doc.index("::\n") + 3:doc.index("\nRelative paths")]
-    schema = textwrap.dedent(block).strip().splitlines()
+    schema = scenario.scenario_schema().splitlines()
     page = (DOCS / "user" / "scenarios.md").read_text()
     shown = [m.group(2).strip().splitlines() for m in _FENCE.finditer(page) if m.group(1) == "toml"]
-    assert schema in shown, "docs/user/scenarios.md: the schema differs from visor_mj.scenario's docstring"
+    assert schema in shown, "docs/user/scenarios.md: the schema differs from visor_mj.scenario.scenario_schema()"

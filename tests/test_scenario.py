@@ -87,3 +87,34 @@ def test_bad_input_is_one_line_error(tmp_path, text, word):
 def test_missing_file():
     with pytest.raises(VisorInputError, match="not found"):
         load_scenario("/nonexistent/case.toml")
+
+
+def test_the_generated_schema_documents_every_key_and_is_the_default_scenario():
+    """The schema of the docs and of `run --help` is made from the dataclasses: every key has its
+    comment, and the file it shows (commented keys left out) is the default scenario."""
+    import dataclasses
+    import tomllib
+
+    from visor_mj import scenario as S
+
+    sc = S.default_scenario()
+    for f in dataclasses.fields(S.Scenario):
+        if f.name in ("name", "source"):
+            continue
+        for g in dataclasses.fields(getattr(sc, f.name)):
+            assert S.FIELD_DOCS.get(f"{f.name}.{g.name}"), f"{f.name}.{g.name} has no comment in FIELD_DOCS"
+    parsed = S.parse_scenario(tomllib.loads(S.scenario_schema()))
+    for f in dataclasses.fields(S.Scenario):
+        if f.name == "source":
+            continue
+        a, b = getattr(parsed, f.name), getattr(sc, f.name)
+        if f.name == "name":
+            assert a == b
+            continue
+        for g in dataclasses.fields(a):
+            x, y = getattr(a, g.name), getattr(b, g.name)
+            if isinstance(y, dict):
+                assert x.keys() == y.keys() and all(abs(x[k] - y[k]) < 1e-5 for k in y)
+            else:
+                assert x == y, f"{f.name}.{g.name}"
+    assert "{schema}" not in S.__doc__ and "[physics]" in S.__doc__

@@ -1,45 +1,10 @@
 """Scenario files (TOML) for visor-mj runs: sea state, ship, run length, visor model, outputs.
 
-Schema (all keys optional; defaults = the VALC106 base case, :func:`default_scenario`)::
+Schema (all keys optional; defaults = the VALC106 base case, :func:`default_scenario`). It is
+generated from the dataclasses below and :data:`FIELD_DOCS` by :func:`scenario_schema`, so the
+docs (``docs/user/scenarios.md``) and ``visor-mj run --help`` cannot drift from the code::
 
-    name = "base"
-    [sea]
-    spectrum = "jonswap"      # "jonswap" | "issc"
-    hs = 4.0                  # m, significant wave height
-    t0 = 8.0                  # s, modal (peak) period
-    components = 20           # VALC106 §3.1
-    seeds = [11, 12, 13, 14, 15, 16]   # one base seed per run, shared across Hs
-    omega_max = 1.72          # rad/s, VALC106 §3.1
-    [ship]
-    speed_kn = 15.0
-    heading_deg = 180.0       # 180 head seas, 150 bow seas
-    bow_wave_m = 1.0          # optional; default from models/estonia/bow_wave.csv (Table 4.1)
-    trim_correction_m = 0.33  # VALC106 §5, added to the bow wave
-    strip_formulation = "stf" # ship motions: "stf" (Salvesen-Tuck-Faltinsen 1970) | "ordinary" (as SCORES)
-    sections = "lewis"        # strip-theory sections: "lewis" (as SCORES/VALC106) | "closefit" (8-term maps)
-    unified = false           # true: 3-D interaction of the sections (unified theory; needs speed_kn = 0)
-    [run]
-    hours = 6.0               # per run
-    runs = 6
-    dt = 0.01                 # s
-    method = "fast"           # "fast" | "exact"
-    [visor]
-    tables = "path/visor_hydro.csv"      # optional override of the visor tables
-    mesh = "path/visor.stl"              # optional override of the visor mesh (pressure model)
-    bow_wave_table = "path.csv"          # optional speed table (speed_kn,bow_wave_m)
-    steady_force_table = "path.csv"      # optional F_st(d, V) table (overrides the model)
-    steady_force_scale = 1.0             # multiplier on F_st (sensitivity studies)
-    horizontal_model = "pressure"        # "pressure" (default) | "report" | "vertical" (F_x = 0)
-    lock_capacity_kN = { atlantic = 785, side_port = 785, side_starboard = 785 }
-    lock_failure = true                  # false: locks never fail (forces still reported), as in
-                                         # VALC106's rigid-visor statistics (the campaign cases)
-    lock_stiffness_MN_per_m = { atlantic = 2000, side_port = 1000, side_starboard = 1000 }
-    hinge_capacity_kN = 5000             # optional; logged while locked, tears the visor off once the locks are gone
-    [output]
-    channels = "all"          # or a list of channel names
-    window_s = 30.0           # ± seconds around each of the largest F_Z peaks
-    windows_per_run = 4
-    full_series = false       # also write the whole record (large)
+{schema}
 
 Relative paths are resolved against the scenario file's folder. Bad input raises
 :class:`visor_mj.errors.VisorInputError` with a one-line message naming the parameter.
@@ -386,3 +351,95 @@ def load_scenario(path, preset: str | None = None) -> Scenario:
     except UnicodeDecodeError:
         raise VisorInputError(f"scenario {p.name}: not a text file") from None
     return parse_scenario(raw, base_dir=p.parent, source=str(p), preset=preset)
+
+
+#: The comment of each key in the schema, "section.key" -> text; a key with a None default shows
+#: ``EXAMPLES``' value, commented out.
+FIELD_DOCS: dict[str, str] = {
+    "name": "the scenario's name (default: the file name)",
+    "sea.spectrum": '"jonswap" | "issc"',
+    "sea.hs": "m, significant wave height",
+    "sea.t0": "s, modal (peak) period",
+    "sea.components": "VALC106 §3.1",
+    "sea.seeds": "one base seed per run, shared across Hs",
+    "sea.omega_max": "rad/s, VALC106 §3.1",
+    "sea.gamma": "JONSWAP peak enhancement",
+    "ship.speed_kn": "kn",
+    "ship.heading_deg": "deg, in [0, 360): 180 head seas, 150 bow seas",
+    "ship.bow_wave_m": "m; default from models/estonia/bow_wave.csv (Table 4.1)",
+    "ship.trim_correction_m": "m, VALC106 §5, added to the bow wave",
+    "ship.strip_formulation": 'ship motions: "stf" (Salvesen-Tuck-Faltinsen 1970) | "ordinary" (as SCORES)',
+    "ship.sections": 'strip-theory sections: "lewis" (as SCORES/VALC106) | "closefit" (8-term maps)',
+    "ship.unified": "true: 3-D interaction of the sections (unified theory; needs speed_kn = 0)",
+    "run.hours": "per run",
+    "run.runs": "number of runs (seeds sea.seeds[0 .. runs-1])",
+    "run.dt": "s",
+    "run.method": '"fast" | "exact"',
+    "visor.tables": "override of the visor tables",
+    "visor.mesh": "override of the visor mesh (pressure integrals)",
+    "visor.bow_wave_table": "speed table (speed_kn,bow_wave_m)",
+    "visor.steady_force_table": "F_st(d, V) table (overrides the model)",
+    "visor.steady_force_scale": "multiplier on F_st (sensitivity studies)",
+    "visor.horizontal_model": 'load_model valc106: "pressure" | "report" | "vertical" (F_x = 0)',
+    "visor.lock_capacity_kN": "kN per lock",
+    "visor.lock_stiffness_MN_per_m": "MN/m per lock (decides the split between the locks)",
+    "visor.hinge_capacity_kN": "kN; logged while locked, tears the visor off once the locks are gone",
+    "visor.lock_failure": "false: locks never fail (forces still reported), as the campaign cases",
+    "visor.load_model": '"valc106" (eq. 7) | "bow" (the visor as part of the wetted bow, the load as a vector)',
+    "visor.impact": '"always" (VALC106 eq. 15) | "entry" (the impact term only while the water rises)',
+    "visor.froude_krylov": '"valc106" (eq. 14 on top of the pressure to the wave surface) | "consistent"',
+    "visor.orbital_flow": "bow model: the wave's orbital velocity in the relative flow (false: calm water)",
+    "visor.attachments": '"auto" | "valc106" | "shipped" | a file: the hinges and locks',
+    "output.channels": '"all" or a list of channel names',
+    "output.window_s": "± seconds around each of the largest F_Z peaks",
+    "output.windows_per_run": "windows written per run",
+    "output.full_series": "also write the whole record (large)",
+    "physics.preset": '"valc106" (the 1995 reproduction) | "physical"; the keys above override it',
+}
+#: Example values of the keys whose default is None (shown commented out in the schema).
+EXAMPLES = {"ship.bow_wave_m": 1.0, "visor.tables": "path/visor_hydro.csv", "visor.mesh": "path/visor.stl",
+            "visor.bow_wave_table": "path.csv", "visor.steady_force_table": "path.csv",
+            "visor.lock_stiffness_MN_per_m": {"atlantic": 2000, "side_port": 1000, "side_starboard": 1000},
+            "visor.hinge_capacity_kN": 5000.0}
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return f'"{v}"'
+    if isinstance(v, float):
+        return f"{round(v, 6):g}" if abs(v - round(v)) > 1e-9 else f"{v:.1f}"
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + " }"
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    return str(v)
+
+
+def scenario_schema() -> str:
+    """The scenario file schema as TOML with comments, from the dataclasses and :data:`FIELD_DOCS`."""
+    lines = []
+
+    def line(key, value, doc, optional=False):
+        text = f"{'# ' if optional else ''}{key} = {_toml_value(value)}"
+        lines.append(f"{text:<34s} # {('optional; ' if optional else '') + doc}".rstrip())
+
+    line("name", "base", FIELD_DOCS["name"])
+    sc = Scenario()
+    for f in fields(Scenario):
+        if f.name in ("name", "source"):
+            continue
+        lines.append(f"[{f.name}]")
+        sec = getattr(sc, f.name)
+        for g in fields(sec):
+            k = f"{f.name}.{g.name}"
+            v = getattr(sec, g.name)
+            if v is None:
+                line(g.name, EXAMPLES.get(k, ""), FIELD_DOCS.get(k, ""), optional=True)
+            else:
+                line(g.name, v, FIELD_DOCS.get(k, ""))
+    return "\n".join(lines)
+
+
+__doc__ = __doc__.replace("{schema}", "\n".join("    " + ln for ln in scenario_schema().splitlines()))

@@ -23,8 +23,12 @@ that holds another scenario's output is refused.
 
 
 def register(subparsers):
+    from ..scenario import scenario_schema
+
     p = subparsers.add_parser("run", help="simulate a scenario file (visor loads, hinge and lock forces)",
-                              description=DESCRIPTION, formatter_class=RawDescriptionDefaultsHelpFormatter)
+                              description=DESCRIPTION, formatter_class=RawDescriptionDefaultsHelpFormatter,
+                              epilog="Scenario file schema (every key optional; the defaults shown):\n\n"
+                                     + scenario_schema())
     p.add_argument("scenario", help="scenario TOML file")
     p.add_argument("--out", required=True, help="output folder (created if missing)")
     p.add_argument("--method", choices=("fast", "exact"), default=None, help="override run.method (default: the scenario's)")
