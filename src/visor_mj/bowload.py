@@ -236,25 +236,30 @@ class RelativeFlowTable:
         ds = np.linspace(z_low, z_top, n)
         phi = -np.pi + 2.0 * np.pi * np.arange(n_phi) / n_phi
         U = np.stack([np.cos(phi), np.sin(phi)], axis=0)            # (2, nphi): x, z
-        FX, FZ, MY = (np.zeros((n, n_phi)) for _ in range(3))
-        zmax = tri[:, :, 2].max(axis=1)
-        zmin = tri[:, :, 2].min(axis=1)
-        for i, d in enumerate(ds):
-            whole = tri[zmax <= d]
-            cut = tri[(zmin <= d) & (zmax > d)]
-            wet = np.concatenate([whole, _clip_below(cut, d)]) if cut.size else whole
-            if wet.shape[0] == 0:
-                continue
-            f = -0.5 * np.cross(wet[:, 1] - wet[:, 0], wet[:, 2] - wet[:, 0])   # -(n dS)
+        def terms(t):
+            """Per panel: (fx, fz, my) weighted by max(-n.U, 0)^2 for every phi, (k, nphi) each."""
+            f = -0.5 * np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])     # -(n dS)
             a = np.linalg.norm(f, axis=1)
             ok = a > 0
-            f, wet, a = f[ok], wet[ok], a[ok]
-            n_out = -f / a[:, None]
-            facing = np.maximum(-(n_out[:, [0, 2]] @ U), 0.0) ** 2      # (k, nphi)
-            m = np.cross(wet.mean(axis=1) - ref, f)[:, 1]
-            FX[i] = f[:, 0] @ facing
-            FZ[i] = f[:, 2] @ facing
-            MY[i] = m @ facing
+            f, t, a = f[ok], t[ok], a[ok]
+            facing = np.maximum((f[:, [0, 2]] / a[:, None]) @ U, 0.0) ** 2   # (-n . U)^2 where facing
+            m = np.cross(t.mean(axis=1) - ref, f)[:, 1]
+            return f[:, 0, None] * facing, f[:, 2, None] * facing, m[:, None] * facing
+
+        # panels wholly below a level contribute whole: sort them by their top and keep prefix sums;
+        # only the panels that the level cuts are clipped (as PressureTable does)
+        zmax = tri[:, :, 2].max(axis=1)
+        order = np.argsort(zmax, kind="stable")
+        tri, zmax = tri[order], zmax[order]
+        zmin = tri[:, :, 2].min(axis=1)
+        prefix = [np.vstack([np.zeros((1, n_phi)), np.cumsum(c, axis=0)]) for c in terms(tri)]
+        FX, FZ, MY = (np.zeros((n, n_phi)) for _ in range(3))
+        for i, d in enumerate(ds):
+            k = int(np.searchsorted(zmax, d, side="right"))
+            cut = k + np.flatnonzero(zmin[k:] < d)
+            part = terms(_clip_below(tri[cut], d)) if cut.size else None
+            for T, P, j in ((FX, prefix[0], 0), (FZ, prefix[1], 1), (MY, prefix[2], 2)):
+                T[i] = P[k] + (part[j].sum(axis=0) if part is not None else 0.0)
         return cls(ds, phi, ref, FX, FZ, MY)
 
     def integrals(self, d, phi):
