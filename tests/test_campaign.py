@@ -23,8 +23,11 @@ W = 589.0         # kN, visor weight
 
 
 class FakeResult:
+    """The fields of visor_mj.sim.RunResult that the campaign reads (metadata: ``simulated_s``)."""
+
     def __init__(self, peaks, windows, events, metadata):
         self.peaks, self.windows, self.events, self.metadata = peaks, windows, events, metadata
+        self.minima, self.peak_times_s, self.series = {}, None, None
 
 
 def fake_loader(spec, hours, runs):
@@ -54,7 +57,7 @@ class FakeSim:
         ds = xr.Dataset({"fz_kN": (("window", "sample"), [fz[i] * pulse]),
                          "eta_m": (("window", "sample"), [crest[i] * np.cos(t)]),
                          "time_s": (("window", "sample"), [i * TE + t])})
-        return FakeResult(peaks, ds, [], {"duration_s": n * TE})
+        return FakeResult(peaks, ds, [], {"simulated_s": n * TE})
 
 
 def analytic_level(hs, p):
@@ -245,7 +248,7 @@ def test_sspa_cli_on_the_synthetic_simulator(capsys):
         rng = np.random.default_rng(sc.seed(run))
         n = int(round(sc.run.hours * 3600 / TE))
         return FakeResult({"fz_kN": -W + 75.0 * sc.sea.hs * rng.exponential(1.0, n)}, None, [],
-                          {"duration_s": n * TE})
+                          {"simulated_s": n * TE})
 
     args = build_parser().parse_args(["sspa", "--hs", "3.945", "--t0", "8", "--measurement-s",
                                       "19161", "--json", "--quiet", "--runs", "6"])

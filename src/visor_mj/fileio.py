@@ -6,7 +6,9 @@ in place and no temporary behind. The finished file has the mode of an ordinary 
 set before the move).
 
 Every writer of the package goes through :func:`atomic_path` (or the helpers built on it,
-:func:`atomic_write_bytes`, :func:`atomic_write_text`, :func:`atomic_savefig`).
+:func:`atomic_write_bytes`, :func:`atomic_write_text`, :func:`atomic_savefig`). The checks of an
+output folder (:func:`check_writable`, :func:`output_folder`) and of a figure path
+(:func:`check_figure_path`) are here too.
 """
 from __future__ import annotations
 
@@ -20,7 +22,7 @@ from pathlib import Path
 from .errors import VisorInputError
 
 __all__ = ["atomic_path", "atomic_write_bytes", "atomic_write_text", "atomic_savefig", "current_umask",
-           "new_file_mode"]
+           "new_file_mode", "check_writable", "output_folder", "check_figure_path", "FIGURE_SUFFIXES"]
 
 _UMASK_LOCK = threading.Lock()
 
@@ -100,6 +102,24 @@ def atomic_savefig(fig, path, dpi=110, label: str | None = None) -> None:
     atomic_write_bytes(path, buf.getvalue(), label=label)
 
 
+def _probe_writable(folder: Path) -> None:
+    """Create ``folder`` (and its parents) if missing, then make and delete a file in it (OSError if not)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=".write-test.", dir=folder)
+    os.close(fd)
+    os.unlink(tmp)
+
+
+def check_writable(folder, label: str = "--out") -> Path:
+    """Create ``folder`` if needed and check that files can be written in it (one-line error naming ``label``)."""
+    folder = Path(folder)
+    try:
+        _probe_writable(folder)
+    except OSError as exc:
+        raise VisorInputError(f"{label} {folder}: output folder is not writable ({exc.strerror or exc})") from None
+    return folder
+
+
 @contextmanager
 def output_folder(path, label: str = "--out", keep=lambda folder: False):
     """Create the output folder ``path`` (if missing) and yield it as a Path.
@@ -120,10 +140,7 @@ def output_folder(path, label: str = "--out", keep=lambda folder: False):
     while not existed and not top.parent.exists():
         top = top.parent
     try:
-        folder.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=".write-test.", dir=folder)
-        os.close(fd)
-        os.unlink(tmp)
+        _probe_writable(folder)
     except OSError as exc:
         if not existed:
             shutil.rmtree(top, ignore_errors=True)

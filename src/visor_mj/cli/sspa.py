@@ -68,7 +68,8 @@ def main(args, simulate=None) -> int:
     from tqdm import tqdm
 
     from .. import stats
-    from ..campaign import _duration_s, _jsonable, _result_peaks, versions
+    from ..campaign.io import jsonable
+    from ..provenance import versions
 
     sc = build_scenario(args)
     from ..errors import require_positive
@@ -79,15 +80,15 @@ def main(args, simulate=None) -> int:
     peaks, dur = [], 0.0
     for r in tqdm(range(args.runs), desc="runs", disable=args.quiet, file=sys.stderr):
         res = simulate(sc, run=r, progress=not args.quiet)
-        peaks.append(_result_peaks(res)["fz_kN"])
-        dur += _duration_s(res, args.hours_per_run)
+        peaks.append(np.asarray(res.peaks["fz_kN"]))
+        dur += float(res.metadata["simulated_s"])
     out = stats.sspa_level(np.concatenate(peaks), dur, args.measurement_s, args.weight_kN)
     out.update({"heading_deg": args.heading, "speed_kn": args.speed_kn, "hs_m": args.hs,
                 "t0_s": args.t0, "measurement_s": args.measurement_s,
                 "bow_wave_total_m": sc.bow_wave_total_m(), "runs": args.runs,
                 "hours_per_run": args.hours_per_run, "versions": versions()})
     if args.json is not None:
-        txt = json.dumps(_jsonable(out), indent=1)
+        txt = json.dumps(jsonable(out), indent=1)
         if args.json == "-":
             print(txt)
         else:

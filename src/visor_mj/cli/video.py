@@ -79,14 +79,14 @@ def _field_from_components(comps, speed_mps, heading_rad):
 
 def pick_window(res, event: str, seconds: float):
     """(series dict, t_centre) of the requested event from a RunResult."""
-    from ..campaign import _window_arrays
+    from ..campaign.io import window_arrays
     from ..errors import VisorInputError
 
     ds = res.windows
     if ds is None or ("window" in ds.dims and ds.sizes["window"] == 0):
         raise VisorInputError("the run has no output windows (set [output] windows_per_run >= 1)")
     nw = ds.sizes.get("window", 1)
-    wins = [_window_arrays(ds, w) for w in range(nw)]
+    wins = [window_arrays(ds, w) for w in range(nw)]
     if event == "max":
         best = max(wins, key=lambda d: np.nanmax(d["fz_kN"]))
         return best, float(best["time_s"][int(np.nanargmax(best["fz_kN"]))])
@@ -140,7 +140,10 @@ def captions(fs: dict, events: list, lock_names, legend: str | None = None) -> l
     failed_at = {}
     for e in events or []:
         failed_at.setdefault(str(e.get("lock")), float(e["time_s"]))
-    g = lambda k, i: float(fs[k][i]) if k in fs else float("nan")
+
+    def g(k, i):
+        return float(fs[k][i]) if k in fs else float("nan")
+
     for i, t in enumerate(fs["time_s"]):
         locks = []
         for ln in lock_names:

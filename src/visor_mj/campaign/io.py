@@ -1,0 +1,311 @@
+"""The campaign's files: run records (npz), windows (NetCDF), level distributions, JSON, tables.
+
+This module owns the formats of the output folder (layout in :mod:`visor_mj.campaign`):
+
+* ``cases/<case>/run<r>.npz``: the per-encounter maxima (``max__<channel>``) and minima
+  (``min__<channel>``) of run r and its ``info_json`` (config, duration, events, metadata);
+  :func:`save_run`, :func:`load_run`, :func:`load_case_runs`;
+* ``cases/<case>/windows_run<r>.nc``: the time series around the largest F_Z peaks
+  (:func:`save_windows`, :func:`load_case_windows`, :func:`window_arrays`);
+* ``cases/<case>/levels.npz``: the level distributions (:func:`save_levels`, :func:`load_case_levels`);
+* JSON documents (:func:`jsonable`, :func:`write_json`);
+* ``table_5_1.csv/.md`` and ``table_4_2.csv/.md`` (:func:`table_5_1_rows`, :func:`write_tables`).
+
+Every file goes through the atomic writers of :mod:`visor_mj.fileio`.
+"""
+from __future__ import annotations
+
+import io
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from ..fileio import atomic_write_bytes, atomic_write_text
+from .cases import CaseSpec
+from .summary import PROBS, pkey, split_unit
+
+__all__ = ["case_dir", "jsonable", "write_json", "save_run", "load_run", "load_case_runs", "save_windows",
+           "load_case_windows", "window_arrays", "levels_config", "save_levels", "load_case_levels",
+           "table_5_1_rows", "write_tables"]
+
+
+def case_dir(out, spec: CaseSpec) -> Path:
+    """The folder of a case's files, ``<out>/cases/<case>``."""
+    return Path(out) / "cases" / spec.name
+
+
+# --------------------------------------------------------------------------------------------
+# JSON
+# --------------------------------------------------------------------------------------------
+def jsonable(obj):
+    """``obj`` with numpy arrays and scalars, tuples and paths made JSON types (anything else: its repr)."""
+    if isinstance(obj, dict):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, (np.floating, np.integer, np.bool_)):
+        return obj.item()
+    if isinstance(obj, (str, int, float, bool)) or obj is None:
+        return obj
+    if isinstance(obj, Path):
+        return str(obj)
+    return repr(obj)
+
+
+def write_json(path, doc) -> None:
+    """``doc`` (:func:`jsonable`) as indented JSON at ``path``, atomically."""
+    atomic_write_text(Path(path), json.dumps(jsonable(doc), indent=1))
+
+
+# --------------------------------------------------------------------------------------------
+# npz records
+# --------------------------------------------------------------------------------------------
+def _json_array(obj) -> np.ndarray:
+    return np.frombuffer(json.dumps(obj).encode(), dtype=np.uint8)
+
+
+def _write_npz(path: Path, arrays: dict) -> None:
+    buf = io.BytesIO()
+    np.savez(buf, **arrays)
+    atomic_write_bytes(path, buf.getvalue())
+
+
+def save_run(path: Path, res, config: dict) -> dict:
+    """Write the per-encounter records of ``res`` (a :class:`visor_mj.sim.RunResult`) to ``path``.
+
+    Returns the record as :func:`load_run` reads it back (less ``peak_time_s`` among the peaks).
+    The duration is ``res.metadata["simulated_s"]`` (shorter than the run after a lock failure).
+    """
+    peaks = {k: np.asarray(v) for k, v in res.peaks.items()}
+    arrays = {f"max__{k}": v for k, v in peaks.items()}
+    if res.peak_times_s is not None:
+        arrays["max__peak_time_s"] = np.asarray(res.peak_times_s, dtype=float)
+    minima = dict(res.minima)
+    arrays.update({f"min__{k}": np.asarray(v) for k, v in minima.items()})
+    info = {"config": config, "duration_s": float(res.metadata["simulated_s"]),
+            "events": jsonable(list(res.events)), "metadata": jsonable(dict(res.metadata))}
+    arrays["info_json"] = _json_array(info)
+    _write_npz(path, arrays)
+    return {"peaks": peaks, "minima": minima, **info}
+
+
+def load_run(path: Path) -> dict | None:
+    """``{"peaks", "minima", "config", "duration_s", "events", "metadata"}`` of a run file, or None
+    if it cannot be read (an older format or a damaged file: the run is simulated again)."""
+    try:
+        with np.load(path) as z:
+            info = json.loads(bytes(z["info_json"]).decode())
+            peaks = {k[5:]: z[k] for k in z.files if k.startswith("max__")}
+            minima = {k[5:]: z[k] for k in z.files if k.startswith("min__")}
+    except Exception:
+        return None
+    return {"peaks": peaks, "minima": minima, **info}
+
+
+def _run_index(path: Path, prefix: str) -> int:
+    return int(path.stem[len(prefix):])
+
+
+def load_case_runs(out: Path, spec: CaseSpec) -> list[dict]:
+    """The saved runs of a case (per-encounter maxima/minima and info; ``run``: the 0-based index
+    of the file ``run<r>.npz``, the index of the scenario's seeds)."""
+    files = sorted(case_dir(out, spec).glob("run*.npz"), key=lambda p: _run_index(p, "run"))
+    loaded = ((_run_index(p, "run"), load_run(p)) for p in files)
+    return [dict(d, run=r) for r, d in loaded if d]
+
+
+def levels_config(path: Path) -> dict | None:
+    """The config a saved level-distribution file was made with, or None (missing or unreadable)."""
+    if not path.exists():
+        return None
+    try:
+        with np.load(path) as z:
+            return json.loads(bytes(z["config_json"]).decode())
+    except Exception:
+        return None
+
+
+def save_levels(path: Path, config: dict, hours: float, histograms: dict) -> None:
+    """Write the level distributions ``{channel: (edges, counts)}`` of the first ``hours`` of a run."""
+    arrays = {"config_json": _json_array(config), "hours": np.array(float(hours))}
+    for c, (edges, counts) in histograms.items():
+        arrays[f"edges__{c}"] = edges
+        arrays[f"counts__{c}"] = counts
+    _write_npz(path, arrays)
+
+
+def load_case_levels(out: Path, spec: CaseSpec) -> dict:
+    """{channel: {"edges", "counts", "hours"}} of the saved level distribution, or {}."""
+    f = case_dir(out, spec) / "levels.npz"
+    if not f.exists():
+        return {}
+    try:
+        with np.load(f) as z:
+            return {k[len("edges__"):]: {"edges": z[k], "counts": z["counts__" + k[len("edges__"):]],
+                                         "hours": float(z["hours"])}
+                    for k in z.files if k.startswith("edges__")}
+    except Exception:
+        return {}
+
+
+# --------------------------------------------------------------------------------------------
+# NetCDF windows
+# --------------------------------------------------------------------------------------------
+def save_windows(path: Path, res) -> None:
+    """Write the windows Dataset of ``res`` (``res.windows``; nothing when it is None) as NetCDF."""
+    ds = res.windows
+    if ds is None:
+        return
+    data = None
+    for eng in ("h5netcdf", "scipy"):       # h5netcdf needs h5py; scipy writes netCDF3
+        try:
+            data = ds.to_netcdf(engine=eng)
+            break
+        except Exception:
+            continue
+    if data is None:                                                    # pragma: no cover
+        print(f"warning: could not write {path.name} (no netCDF engine)", file=sys.stderr)
+        return
+    atomic_write_bytes(path, bytes(data))
+
+
+def load_case_windows(out: Path, spec: CaseSpec):
+    """The saved windows of a case as a list of (run, xarray.Dataset)."""
+    import xarray as xr
+
+    out_l = []
+    files = sorted(case_dir(out, spec).glob("windows_run*.nc"), key=lambda p: _run_index(p, "windows_run"))
+    for p in files:
+        for eng in ("h5netcdf", "scipy", None):
+            try:
+                with xr.open_dataset(p, engine=eng) as ds:
+                    out_l.append((_run_index(p, "windows_run"), ds.load()))
+                break
+            except Exception:
+                continue
+    return out_l
+
+
+def window_arrays(ds, w):
+    """Series of window ``w`` of a windows Dataset: dict channel -> 1-D array (time in s)."""
+    dw = ds.isel(window=w) if "window" in ds.dims else ds
+    d = {k: np.asarray(dw[k].values, dtype=float) for k in dw.data_vars if dw[k].ndim == 1}
+    for c in dw.coords:
+        if dw[c].ndim == 1 and c not in d:
+            try:
+                d[c] = np.asarray(dw[c].values, dtype=float)
+            except (TypeError, ValueError):
+                pass
+    if "time_s" not in d:
+        dims = [x for x in dw.dims]
+        if dims:
+            d["time_s"] = np.asarray(dw[dims[0]].values, dtype=float)
+    return d
+
+
+# --------------------------------------------------------------------------------------------
+# Tables
+# --------------------------------------------------------------------------------------------
+def _channels_of(rows: list[dict]) -> list[str]:
+    """The level channels of all the rows, in the order they first appear."""
+    chans = []
+    for r in rows:
+        for c in r["channels"]:
+            if c not in chans:
+                chans.append(c)
+    return chans
+
+
+def table_5_1_rows(rows: list[dict]) -> tuple[list[str], list[list]]:
+    """Header and rows of the Table 5.1-format CSV (levels with 90 % bands for every channel)."""
+    chans = _channels_of(rows)
+    head = ["case", "heading_deg", "bow_wave_m", "speed_kn", "hs_m", "t0_s", "encounters"]
+    for c in chans:
+        base, unit = split_unit(c)
+        for p in PROBS:
+            k = pkey(p)[1:]
+            head += [f"{base}_p{k}_{unit}", f"{base}_p{k}_lo_{unit}", f"{base}_p{k}_hi_{unit}"]
+    head += ["fz_p1e-3_empirical_kN", "fz_p1e-3_weibull_kN", "fz_p1e-4_weibull_kN"]
+    body = []
+    for r in rows:
+        line = [r["case"], r["heading_deg"], r["bow_wave_m"], r["speed_kn"], r["hs_m"], r["t0_s"],
+                r["encounters"]]
+        for c in chans:
+            d = r["channels"].get(c)
+            for p in PROBS:
+                k = pkey(p)
+                line += ([d[k], *d[k + "_band"]] if d else [None] * 3)
+        fz = r["channels"]["fz_kN"]
+        line += [fz.get("p1e-3_empirical"), fz.get("p1e-3_weibull"), fz.get("p1e-4_weibull")]
+        body.append(line)
+    return head, body
+
+
+def _fmt(v, nd=0) -> str:
+    if v is None or (isinstance(v, float) and not np.isfinite(v)):
+        return ""
+    if isinstance(v, float):
+        return f"{v:.{nd}f}"
+    return str(v)
+
+def write_tables(rows: list[dict], out: Path) -> None:
+    """Table 5.1 and Table 4.2 formats, CSV and Markdown."""
+    out = Path(out)
+    _write_table_5_1(rows, out)
+    _write_table_4_2(rows, out)
+
+
+def _write_table_5_1(rows: list[dict], out: Path) -> None:
+    """``table_5_1.csv`` (every channel, with bands) and ``table_5_1.md`` (F_Z; the others at 1e-4)."""
+    head, body = table_5_1_rows(rows)
+    csv = [",".join(head)] + [",".join(_fmt(v, 1) for v in line) for line in body]
+    atomic_write_text(out / "table_5_1.csv", "\n".join(csv) + "\n")
+
+    md = ["# Table 5.1 format: vertical loads on the bow visor",
+          "",
+          "F_Z of VALC106 eq. (7) (includes -m_v g), exceeded with probability P per wave encounter "
+          "(maximum peak per encounter). Level: log-linear tail fit of the pooled runs; "
+          "[band]: 90 % bootstrap.",
+          "",
+          "| Heading [deg] | Bow wave [m] | Speed [kn] | Hs [m] | T0 [s] | F_Z P=1e-3 [kN] | F_Z P=1e-4 [kN] "
+          "| encounters |",
+          "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        f = r["channels"]["fz_kN"]
+        md.append(f"| {r['heading_deg']:g} | {r['bow_wave_m']:g} | {r['speed_kn']:g} | {r['hs_m']:g} | "
+                  f"{r['t0_s']:g} | {f['p1e-3']:,.0f} [{f['p1e-3_band'][0]:,.0f}, {f['p1e-3_band'][1]:,.0f}] | "
+                  f"{f['p1e-4']:,.0f} [{f['p1e-4_band'][0]:,.0f}, {f['p1e-4_band'][1]:,.0f}] | {r['encounters']} |")
+    other = [c for c in _channels_of(rows) if c != "fz_kN"]
+    if other:
+        md += ["", "## Reactions and opening moment at P = 1e-4 (1e-3 in brackets)", "",
+               "| Case | " + " | ".join(other) + " |", "|---|" + "---|" * len(other)]
+        for r in rows:
+            cells = []
+            for c in other:
+                d = r["channels"].get(c)
+                cells.append(f"{d['p1e-4']:,.0f} ({d['p1e-3']:,.0f})" if d else "")
+            md.append(f"| {r['case']} | " + " | ".join(cells) + " |")
+    atomic_write_text(out / "table_5_1.md", "\n".join(md) + "\n")
+
+
+def _write_table_4_2(rows: list[dict], out: Path) -> None:
+    """``table_4_2.csv/.md``: encounters per 24 h (distinct heading / speed / T0; Hs does not change them)."""
+    seen, t42 = set(), []
+    for r in rows:
+        key = (r["heading_deg"], r["speed_kn"], r["t0_s"])
+        if key in seen:
+            continue
+        seen.add(key)
+        t42.append((r["heading_deg"], r["speed_kn"], r["t0_s"], r["encounters_per_24h"], r["case"]))
+    csv = ["heading_deg,speed_kn,t0_s,encounters_per_24h,case"] + [
+        f"{a:g},{b:g},{c:g},{d:.0f},{e}" for a, b, c, d, e in t42]
+    atomic_write_text(out / "table_4_2.csv", "\n".join(csv) + "\n")
+    md = ["# Table 4.2 format: number of wave encounters in 24 hours", "",
+          "| Heading [deg] | Speed [kn] | T0 [s] | Encounters in 24 h |", "|---|---|---|---|"]
+    md += [f"| {a:g} | {b:g} | {c:g} | {d:,.0f} |" for a, b, c, d, _ in t42]
+    atomic_write_text(out / "table_4_2.md", "\n".join(md) + "\n")
+

@@ -1,0 +1,281 @@
+"""The campaign's figures, in the styles of VALC106 (Figs. 5.4-5.9, Appendices 1 and 2).
+
+This module owns the seven kinds of figure: the exceedance curves per figure group of Table 4.1
+(:func:`plot_exceedance`, Figs. 5.4-5.8), the App. 1 time history of the highest peak with its
+load components (:func:`plot_time_history`; one for the case and one per run), the App. 2 peak and
+level distributions (:func:`plot_distributions`) and the speed and Hs trends (:func:`plot_trends`,
+Fig. 5.9). :func:`write_figures` draws them all from the files of :mod:`visor_mj.campaign.io`.
+"""
+from __future__ import annotations
+
+from collections.abc import Sequence
+from contextlib import contextmanager
+from pathlib import Path
+
+import numpy as np
+
+from .. import stats
+from ..fileio import atomic_savefig
+from .cases import CaseSpec
+from .io import load_case_levels, load_case_runs, load_case_windows, window_arrays
+from .summary import PROBS
+
+__all__ = ["plot_exceedance", "write_figures", "highest_window", "plot_time_history", "plot_distributions",
+           "plot_trends"]
+
+
+@contextmanager
+def _mpl():
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    figs = []
+    try:
+        yield plt, figs
+    finally:
+        for f in figs:
+            plt.close(f)
+
+
+def plot_exceedance(ax, peaks, label, fit=True, color=None, unit="kN"):
+    """One exceedance curve: per-encounter maxima, log P vs linear load (VALC106 Figs 5.4-5.8)."""
+    x, P = stats.exceedance(peaks)
+    keep = P <= 0.5                                    # the upper half of the distribution
+    line, = ax.semilogy(x[keep], P[keep], ".", ms=2.5, color=color, label=label)
+    if fit:
+        tf = stats.tail_fit_loglinear(peaks)
+        pp = np.logspace(np.log10(tf.p_u), -5, 20)
+        ax.semilogy(tf.level_at(pp), pp, "--", lw=1, color=line.get_color())
+    return line
+
+
+def _save(plt, figs: list, fig, path: Path, written: list) -> None:
+    """Write ``fig`` (nothing when it is None) to ``path`` atomically, close it, record the path."""
+    if fig is None:
+        return
+    figs.append(fig)                      # closed by _mpl if the write fails
+    atomic_savefig(fig, path, dpi=110)
+    plt.close(fig)
+    written.append(path)
+
+
+def _exceedance_figure(plt, fig_no: str, members: list[CaseSpec], runs_of: dict):
+    """Figs. 5.4-5.8: exceedance of F_Z and of the opening moment for the cases of one figure group."""
+    fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
+    for s in members:
+        rr = runs_of[s.name]
+        if not rr:
+            continue
+        for ax, ch, unit in ((axs[0], "fz_kN", "kN"), (axs[1], "opening_moment_kNm", "kNm")):
+            if ch in rr[0]["peaks"]:
+                plot_exceedance(ax, np.concatenate([d["peaks"][ch] for d in rr]),
+                                s.label, unit=unit)
+    axs[0].set_xlabel("vertical visor load F_Z [kN] (eq. 7, incl. −m_v g)")
+    axs[1].set_xlabel("opening moment about the hinge axis [kNm]")
+    for ax in axs:
+        ax.set_ylabel("exceedance probability per encounter")
+        ax.set_ylim(1e-5, 1)
+        ax.grid(True, which="both", alpha=0.3)
+        for p in PROBS:
+            ax.axhline(p, color="0.5", lw=0.6)
+    axs[0].legend(fontsize=7, loc="lower left")
+    fig.suptitle(f"Exceedance per wave encounter (style of VALC106 Fig. {fig_no}); "
+                 "dashed: log-linear tail fit")
+    fig.tight_layout()
+    return fig
+
+
+def write_figures(cases: Sequence[CaseSpec], rows: list[dict], out: Path) -> list[Path]:
+    """All campaign figures; returns the paths written."""
+    out = Path(out)
+    written: list[Path] = []
+    by_name = {r["case"]: r for r in rows}
+    specs = [s for s in cases if s.name in by_name]
+    runs_of = {s.name: load_case_runs(out, s) for s in specs}
+    with _mpl() as (plt, figs):
+        # Figs 5.4 - 5.8: exceedance per figure group
+        groups: dict[str, list[CaseSpec]] = {}
+        for s in specs:
+            groups.setdefault(s.figure, []).append(s)
+        for fig_no, members in groups.items():
+            _save(plt, figs, _exceedance_figure(plt, fig_no, members, runs_of),
+                  out / f"fig_{fig_no.replace('.', '_')}.png", written)
+        # App. 1 and App. 2 per case
+        for s in specs:
+            wins = load_case_windows(out, s)
+            if wins:
+                _save(plt, figs, plot_time_history(plt, wins, s), out / f"app1_{s.name}.png", written)
+                # VALC106 §4: "the highest positive load peak in every six hours long simulation
+                # has been analysed more closely": one App. 1 figure per run as well
+                if len(wins) > 1:
+                    for run, ds in wins:
+                        _save(plt, figs, plot_time_history(plt, [(run, ds)], s),
+                              out / f"app1_{s.name}_run{run}.png", written)
+            if runs_of[s.name]:
+                _save(plt, figs, plot_distributions(plt, runs_of[s.name], s, load_case_levels(out, s)),
+                      out / f"app2_{s.name}.png", written)
+        # Fig. 5.9 trends
+        _save(plt, figs, plot_trends(plt, rows), out / "fig_5_9.png", written)
+    return written
+
+
+def highest_window(wins) -> tuple[int, dict] | None:
+    """(run, series) of the window holding the largest F_Z over all runs."""
+    best, best_v = None, -np.inf
+    for run, ds in wins:
+        nw = ds.sizes.get("window", 1)
+        for w in range(nw):
+            d = window_arrays(ds, w)
+            if "fz_kN" not in d:
+                continue
+            v = np.nanmax(d["fz_kN"])
+            if v > best_v:
+                best, best_v = (run, d), v
+    return best
+
+
+def plot_time_history(plt, wins, spec: CaseSpec):
+    """VALC106 App. 1 style: wave + relative motion (upper), load components (lower)."""
+    hw = highest_window(wins)
+    if hw is None:
+        return None
+    run, d = hw
+    t = d["time_s"]
+    i = int(np.nanargmax(d["fz_kN"]))
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
+    for c, lab in (("eta_m", "wave elevation at the visor η"),
+                   ("rel_motion_m", "relative motion ξr (eq. 5, without bow wave)")):
+        if c in d:
+            a1.plot(t, d[c], label=lab)
+    a1.axhline(0, color="0.5", lw=0.6)
+    a1.set_ylabel("[m]")
+    a1.legend(fontsize=8, loc="upper left")
+    comp = [("f_radiation_kN", "radiation: added-mass inertia + damping (eq. 9)"),
+            ("f_inertia_kN", "rigid-body inertia −m_v a (eq. 8)"),
+            ("buoyancy", "buoyancy: hydrostatic + Froude–Krylov (eq. 11 + 14)"),
+            ("f_impact_kN", "slamming / impact (eq. 15)"),
+            ("f_steady_kN", "steady flow F_st"),
+            ("fz_kN", "total F_Z (eq. 7)")]
+    for c, lab in comp:
+        if c == "buoyancy":
+            if "f_hydrostatic_kN" in d and "f_froude_krylov_kN" in d:
+                a2.plot(t, d["f_hydrostatic_kN"] + d["f_froude_krylov_kN"], label=lab)
+        elif c in d:
+            a2.plot(t, d[c], label=lab, lw=2 if c == "fz_kN" else 1.2,
+                    color="k" if c == "fz_kN" else None)
+    a2.axhline(0, color="0.5", lw=0.6)
+    a2.set_ylabel("vertical force [kN]")
+    a2.set_xlabel("time [s]")
+    a2.legend(fontsize=7, loc="upper left")
+    a1.set_xlim(t[i] - 8, t[i] + 6)
+    fig.suptitle(f"{spec.label}\nhighest F_Z = {d['fz_kN'][i]:,.0f} kN (run {run}, "
+                 f"t = {t[i]:.2f} s), VALC106 App. 1 style", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def plot_distributions(plt, runs: list[dict], spec: CaseSpec, levels: dict | None = None):
+    """VALC106 App. 2 style: peak distributions (per-encounter maxima) of the wave crest and
+    F_Z, with crests and troughs against Rayleigh; level distributions when the runs carry them."""
+    fig, axs = plt.subplots(1, 3, figsize=(13, 4))
+    pk = {k: np.concatenate([d["peaks"][k] for d in runs]) for k in runs[0]["peaks"]}
+    mn = {k: np.concatenate([d["minima"][k] for d in runs if k in d.get("minima", {})])
+          for k in runs[0].get("minima", {})}
+    ax = axs[0]
+    if "eta_m" in pk:
+        x, P = stats.exceedance(pk["eta_m"])
+        ax.semilogy(x, P, ".", ms=2, label="crests (max η per encounter)")
+        if "eta_m" in mn and mn["eta_m"].size:
+            x2, P2 = stats.exceedance(-mn["eta_m"])
+            ax.semilogy(x2, P2, ".", ms=2, label="troughs (−min η)")
+        a = np.linspace(0, max(x.max(), 0.1), 100)
+        ax.semilogy(a, stats.rayleigh_exceedance(a, hs=spec.hs_m), "k--", label=f"Rayleigh, Hs {spec.hs_m:g} m")
+        m0 = _drawn_m0(spec, len(runs))
+        if m0:
+            ax.semilogy(a, stats.rayleigh_exceedance(a, m0=m0), "k:",
+                        label=f"Rayleigh, drawn m0 (Hs = 4 sqrt(m0) = {4 * np.sqrt(m0):.2f} m)")
+        ax.set_xlabel("crest height / trough depth [m]")
+        ax.set_ylim(1e-5, 1)
+        ax.legend(fontsize=7)
+    ax = axs[1]
+    if "fz_kN" in pk:
+        for d_i, d in enumerate(runs):
+            x, P = stats.exceedance(d["peaks"]["fz_kN"])
+            ax.semilogy(x, P, lw=0.8, label=f"run {d.get('run', d_i)}")
+        ax.set_xlabel("F_Z per-encounter maximum [kN]")
+        ax.set_ylim(1e-5, 1)
+        ax.legend(fontsize=6, ncol=2)
+    ax = axs[2]
+    if "fz_kN" in pk:
+        ax.hist(pk["fz_kN"], bins=80, density=True, histtype="step", label="peaks (max per encounter)")
+        lv = (levels or {}).get("fz_kN")
+        if lv:
+            e = np.asarray(lv["edges"])
+            c = np.asarray(lv["counts"], dtype=float)
+            ax.stairs(c / (c.sum() * np.diff(e)), e,
+                      label=f"levels (all samples, first {lv['hours']:g} h of run 0)")
+        ax.set_yscale("log")
+        ax.set_xlabel("F_Z [kN]")
+        ax.set_ylabel("probability density [1/kN]")
+        ax.legend(fontsize=7)
+    for a in axs:
+        a.grid(True, which="both", alpha=0.3)
+    axs[0].set_ylabel("exceedance probability per encounter")
+    fig.suptitle(f"{spec.label}: peak and level distributions (VALC106 App. 2 style)", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def _drawn_m0(spec: CaseSpec, runs: int) -> float | None:
+    """Mean variance sum(a^2)/2 of the wave components drawn for the runs (m^2)."""
+    try:
+        from . import seastate as ss
+        from .scenario import load_scenario
+
+        sc = load_scenario(spec.path)
+        m0 = []
+        for r in range(min(runs, len(sc.sea.seeds))):
+            c = ss.draw_components(sc.sea.spectrum, hs=sc.sea.hs, t0=sc.sea.t0, n=sc.sea.components,
+                                   seed=int(sc.sea.seeds[r]), omega_max=sc.sea.omega_max, gamma=sc.sea.gamma)
+            m0.append(float(np.sum(np.asarray(c.amp) ** 2) / 2))
+        return float(np.mean(m0)) if m0 else None
+    except Exception:
+        return None
+
+
+def plot_trends(plt, rows: list[dict]):
+    """VALC106 Fig. 5.9 style: F_Z at 1e-3/1e-4 against speed (head seas, T0 8 s, per Hs) and
+    against Hs (15 kn, per heading), nominal bow waves of Table 4.1 (0.4/0.65/1.0 m)."""
+    nominal = {10.0: 0.4, 12.0: 0.65, 15.0: 1.0}
+    sel = [r for r in rows if abs(r["t0_s"] - 8.0) < 1e-9
+           and abs(r["bow_wave_m"] - nominal.get(float(r["speed_kn"]), np.nan)) < 1e-9]
+    if not sel:
+        return None
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
+
+    def levels(ax, rr, xkey, label):
+        """The 1e-3 and 1e-4 levels of the rows ``rr`` against ``xkey``, one colour per group."""
+        rr = sorted(rr, key=lambda r: r[xkey])
+        col = None
+        for p, m in (("p1e-3", "o-"), ("p1e-4", "s--")):
+            ln, = ax.plot([r[xkey] for r in rr], [r["channels"]["fz_kN"][p] for r in rr], m, color=col,
+                          label=f"{label}, P={p[1:]}")
+            col = ln.get_color()
+
+    for hs in sorted({r["hs_m"] for r in sel if r["heading_deg"] == 180}):
+        levels(a1, [r for r in sel if r["heading_deg"] == 180 and r["hs_m"] == hs], "speed_kn", f"Hs {hs:g} m")
+    a1.set_xlabel("speed [kn]")
+    a1.set_title("head seas, T0 8 s")
+    for mu in sorted({r["heading_deg"] for r in sel}):
+        levels(a2, [r for r in sel if r["heading_deg"] == mu and r["speed_kn"] == 15.0], "hs_m", f"heading {mu:g}°")
+    a2.set_xlabel("Hs [m]")
+    a2.set_title("15 kn, T0 8 s")
+    for a in (a1, a2):
+        a.set_ylabel("F_Z level [kN]")
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=7)
+    fig.suptitle("Speed and Hs trends of the vertical visor load (VALC106 Fig. 5.9 style)")
+    fig.tight_layout()
+    return fig
