@@ -9,10 +9,14 @@ form of the same unit (``_kNm`` = ``kN m``, ``_mps`` = ``m s-1``; a test checks 
 this table). Signs and frames are those of docs/conventions.md.
 
 :func:`annotate` puts the attributes on a Dataset; every Dataset the package writes goes through it.
+
+:data:`RAO_ATTRS` is the same table for the fields of :class:`visor_mj.strip.RAOResult` (the
+strip-theory response): :meth:`visor_mj.strip.RAOResult.to_dataset` takes its attributes from it
+and the class's documentation of its fields is made from it.
 """
 from __future__ import annotations
 
-__all__ = ["CHANNEL_ATTRS", "COORD_ATTRS", "attrs_of", "annotate", "CONVENTIONS"]
+__all__ = ["CHANNEL_ATTRS", "COORD_ATTRS", "RAO_ATTRS", "attrs_of", "annotate", "CONVENTIONS"]
 
 #: The CF version the files follow (global ``Conventions`` attribute).
 CONVENTIONS = "CF-1.8"
@@ -63,6 +67,47 @@ CHANNEL_ATTRS: dict[str, tuple[str, str]] = {
 COORD_ATTRS: dict[str, tuple[str, str]] = {
     "window": ("1", "window number (0-based)"),
     "peak_time_s": ("s", "time of the F_Z peak (or the lock failure) the window is centred on"),
+}
+
+
+_PHASE = "complex; its argument is the phase lag behind the wave crest at the origin (VALC106 eq. 4)"
+
+#: field of visor_mj.strip.RAOResult -> (units, long_name); units None: a description of the
+#: computation (a global attribute of the Dataset), not a quantity
+RAO_ATTRS: dict[str, tuple[str | None, str]] = {
+    "omega": ("rad s-1", "wave frequency (absolute)"),
+    "omega_e": ("rad s-1", "encounter frequency omega - k V cos(mu) (VALC106 eq. 2)"),
+    "k": ("rad m-1", "wavenumber of the wave in deep water, omega^2 / g"),
+    "speed_mps": ("m s-1", "ship speed V"),
+    "heading_rad": ("rad", "wave propagation direction relative to +x (pi: head seas)"),
+    "heave": ("m m-1", "heave at the CG's station per unit wave amplitude, positive up; " + _PHASE),
+    "pitch": ("rad m-1", "pitch per unit wave amplitude, positive bow up; " + _PHASE),
+    "a33": ("kg", "heave added mass A33"),
+    "b33": ("kg s-1", "heave damping B33"),
+    "a35": ("kg m", "added mass A35: heave force per unit pitch acceleration"),
+    "b35": ("kg m s-1", "damping B35: heave force per unit pitch velocity"),
+    "a53": ("kg m", "added mass A53: pitch moment per unit heave acceleration"),
+    "b53": ("kg m s-1", "damping B53: pitch moment per unit heave velocity"),
+    "a55": ("kg m2", "pitch added moment of inertia A55"),
+    "b55": ("kg m2 s-1", "pitch damping B55"),
+    "x3": ("N m-1", "heave exciting force per unit wave amplitude (Froude-Krylov and diffraction); " + _PHASE),
+    "x5": ("N m m-1", "pitch exciting moment per unit wave amplitude, bow up positive; " + _PHASE),
+    "x3_fk": ("N m-1", "Froude-Krylov part of the heave exciting force; " + _PHASE),
+    "x5_fk": ("N m m-1", "Froude-Krylov part of the pitch exciting moment; " + _PHASE),
+    "mass_kg": ("kg", "displacement mass of the ship"),
+    "i55_kgm2": ("kg m2", "pitch moment of inertia of the ship about its CG, mass kyy^2"),
+    "c33": ("N m-1", "heave restoring coefficient C33"),
+    "c35": ("N", "heave-pitch restoring coefficient C35 (per rad of pitch)"),
+    "c55": ("N m", "pitch restoring coefficient C55 (per rad of pitch)"),
+    "formulation": (None, "the strip theory, in words (with its options)"),
+    "formulation_key": (None, "the formulation: stf (Salvesen-Tuck-Faltinsen 1970) or ordinary "
+                              "(Gerritsma & Beukelman 1967)"),
+    "sections": (None, "the section maps of the 2-D problems: lewis or closefit"),
+    "n_terms": (None, "terms of the section maps (2 for Lewis forms)"),
+    "n_sections": (None, "sections with a map (non-degenerate stations)"),
+    "n_multipoles": (None, "Ursell-Tasai multipoles of the 2-D radiation problems"),
+    "transom_terms": (None, "the aft-end (transom) terms are included"),
+    "unified": (None, "the unified-theory 3-D interaction of the sections (Newman 1978) is included"),
 }
 
 
