@@ -16,20 +16,40 @@ import sys
 from dataclasses import asdict
 from pathlib import Path
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
-from visor_mj.validation.estonia_hull import (B_DECK, BULB, BWL, DECK, KG, KYY, LCG, LPP,  # noqa: E402
-                                              LWL, R_BILGE, RHO, TA, TF, VOLUME, X_KEEL_AFT, X_PA,
-                                              X_PF, X_T, Y_MIN, Z_TB, EstoniaLines, fit_lines,
-                                              hull_mesh, make_hull, to_trimesh)
+from visor_mj.validation.estonia_hull import (  # noqa: E402
+    B_DECK,
+    BULB,
+    BWL,
+    DECK,
+    KG,
+    KYY,
+    LCG,
+    LPP,
+    LWL,
+    R_BILGE,
+    RHO,
+    TA,
+    TF,
+    VOLUME,
+    X_KEEL_AFT,
+    X_PA,
+    X_PF,
+    X_T,
+    Y_MIN,
+    Z_TB,
+    EstoniaLines,
+    fit_lines,
+    hull_mesh,
+    make_hull,
+    to_trimesh,
+)
 
 
 def provenance(lines: EstoniaLines, hs, mesh, toml_path, stl_path):
-    import scipy
-    import trimesh
+    from visor_mj.provenance import versions
 
     return {
         "description": "Parametric MV Estonia hull from VALC106 Table 2.4 (lines of Fig. 2.1 unavailable)",
@@ -47,8 +67,7 @@ def provenance(lines: EstoniaLines, hs, mesh, toml_path, stl_path):
         "hydrostatics_offsets": {k: float(v) for k, v in asdict(hs).items()},
         "mesh": {"vertices": int(len(mesh.vertices)), "faces": int(len(mesh.faces)),
                  "watertight": bool(mesh.is_watertight), "volume_m3": float(mesh.volume)},
-        "versions": {"numpy": np.__version__, "scipy": scipy.__version__, "trimesh": trimesh.__version__,
-                     "python": sys.version.split()[0]},
+        "versions": versions("trimesh"),
     }
 
 

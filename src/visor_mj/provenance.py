@@ -1,13 +1,15 @@
 """Provenance of the outputs: the versions of the package and of the libraries that made them.
 
 This module owns :func:`versions`, the one definition of the ``"versions"`` record written into
-``campaign.json``, the ``visor-mj sspa`` JSON and the generated tables' provenance files. It imports
-nothing of the package but its version, so that every module may use it.
+``campaign.json``, the ``visor-mj sspa`` JSON and the generated files' provenance. It imports
+nothing of the package but its version, so that every module may use it, and reads the libraries'
+versions from their installed metadata, so that it imports none of them (mujoco stays in
+:mod:`visor_mj.sim`).
 """
 from __future__ import annotations
 
 import platform
-from importlib import import_module
+from importlib.metadata import PackageNotFoundError, version
 
 __all__ = ["BASE_PACKAGES", "versions"]
 
@@ -16,18 +18,18 @@ BASE_PACKAGES = ("numpy", "scipy", "mujoco")
 
 
 def _version_of(name: str) -> str | None:
-    """``name.__version__``, or None where the library is not installed (or has no version)."""
+    """The installed version of the distribution ``name``, or None where it is not installed."""
     try:
-        return getattr(import_module(name), "__version__", None)
-    except Exception:                                                   # pragma: no cover
+        return version(name)
+    except PackageNotFoundError:                                        # pragma: no cover
         return None
 
 
 def versions(*extra: str) -> dict:
     """``{"visor_mj", "python", "numpy", "scipy", "mujoco", *extra}`` -> version string.
 
-    A library that cannot be imported is recorded as None (mujoco is imported only to read its
-    version). ``extra``: further libraries to record (e.g. ``"trimesh"`` for a mesh generator).
+    A library that is not installed is recorded as None. ``extra``: further libraries to record
+    (e.g. ``"trimesh"`` for a mesh generator).
     """
     from . import __version__
 

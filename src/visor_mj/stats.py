@@ -27,7 +27,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import VisorInputError
+from .errors import VisorInputError, require_positive
+from .seastate import crest_trough as _crest_trough
 from .seastate import rayleigh_exceedance as _rayleigh
 from .seastate import zero_upcrossings
 
@@ -534,8 +535,6 @@ def level_band(peaks_per_run, p, method: str = "loglinear", conf: float = 0.9,
 
 def encounters_per_24h(n_encounters: int, duration_s: float) -> float:
     """Encounters per 24 h (VALC106 Table 4.2) from a count over a simulated duration (s)."""
-    from .errors import require_positive
-
     d = require_positive("duration_s", duration_s)
     return float(n_encounters) * 86400.0 / d
 
@@ -598,10 +597,16 @@ def level_distribution(x, bins: int | np.ndarray = 100) -> tuple[np.ndarray, np.
 
 
 def crest_trough(eta, starts=None) -> tuple[np.ndarray, np.ndarray]:
-    """Crest heights (max η) and trough depths (−min η) per encounter (m), VALC106 App. 2."""
+    """Crest heights (max η) and trough depths (−min η) per encounter (m), VALC106 App. 2.
+
+    Without ``starts`` (the encounters of ``eta`` itself, checked as by :func:`encounter_starts`)
+    this is :func:`visor_mj.seastate.crest_trough`, the one definition; with ``starts``, the
+    encounters given.
+    """
     eta = np.asarray(eta, dtype=float)
     if starts is None:
-        starts = encounter_starts(eta)
+        encounter_starts(eta)            # the checks: 1-D and finite
+        return _crest_trough(eta)
     return encounter_maxima(eta, starts), -encounter_minima(eta, starts)
 
 
@@ -611,8 +616,6 @@ def rayleigh_exceedance(a, hs: float | None = None, m0: float | None = None) -> 
     if (hs is None) == (m0 is None):
         raise VisorInputError("give exactly one of hs or m0")
     if hs is None:
-        from .errors import require_positive
-
         hs = 4.0 * np.sqrt(require_positive("m0", m0))
     return _rayleigh(np.clip(np.asarray(a, dtype=float), 0, None), hs)
 
@@ -630,8 +633,6 @@ def sspa_level(peaks, duration_s: float, measurement_s: float, weight_kN: float 
     Returns a dict: ``encounters_in_measurement``, ``p``, ``fz_level_kN`` (eq. 7),
     ``compare_kN`` (= level + weight), ``encounter_rate_per_s``, ``method``.
     """
-    from .errors import require_positive
-
     x = _clean(peaks)
     duration_s = require_positive("duration_s", duration_s)
     measurement_s = require_positive("--measurement-s", measurement_s)

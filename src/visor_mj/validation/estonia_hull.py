@@ -40,17 +40,18 @@ from pathlib import Path
 
 import numpy as np
 
+from visor_mj.constants import RHO_BALTIC as RHO
+from visor_mj.loads import LCG, LPP
+from visor_mj.loads import T_AFT as TA
+from visor_mj.loads import T_FWD as TF
 from visor_mj.visor import VisorGeometry
 
-LPP = 137.4
+# Lpp, the draughts T_a, T_f, the LCG and rho of Table 2.4 are those of the load model (visor_mj.loads)
 LWL = 144.8
 BWL = 23.6
 B_DECK = 24.2
-TA, TF = 5.75, 5.25
 DECK = 14.3
 VOLUME = 12243.0
-RHO = 1010.0
-LCG = 63.7
 KG = 10.5
 KYY = 0.25 * LWL
 X_T = LPP - LWL  # transom, m from AP
