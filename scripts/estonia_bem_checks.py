@@ -72,11 +72,12 @@ def strip_variants(hull, om):
             T = np.where(low, a / (2 * np.where(ok, b, 1) * lo_c), T)
         return orig(b, T, a, margin=margin, warn=warn)
 
-    S.lewis_coefficients = adjusted
+    # patched where section_data looks it up (visor_mj.strip.sections)
+    S.sections.lewis_coefficients = adjusted
     try:
         rows.append(("stern sections: draught adjusted, beam and area kept", S.raos(hull, om, 0.0, np.pi, warn=False)))
     finally:
-        S.lewis_coefficients = orig
+        S.sections.lewis_coefficients = orig
     sec = S.section_data(hull, warn=False)
     bulb = np.flatnonzero((~sec.ok) & (sec.area > 1e-6))
     chc = S.conformal_heave_coefficients
@@ -86,13 +87,15 @@ def strip_variants(hull, om):
             a2 = out[0].copy()
             a2[bulb, :] = c * hull.rho * sec.area[bulb][:, None]
             return (a2,) + tuple(out[1:])
-        S.conformal_heave_coefficients = patched
+        S.terms.conformal_heave_coefficients = patched     # where raos' shared terms look it up
         try:
-            rows.append((f"bulb sections ({bulb.size}): added mass {c:g} x displaced", S.raos(hull, om, 0.0, np.pi, warn=False)))
+            label = f"bulb sections ({bulb.size}): added mass {c:g} x displaced"
+            rows.append((label, S.raos(hull, om, 0.0, np.pi, warn=False)))
         finally:
-            S.conformal_heave_coefficients = chc
+            S.terms.conformal_heave_coefficients = chc
     rows.append(("close-fit sections (8 map terms)", S.raos(hull, om, 0.0, np.pi, warn=False, sections="closefit")))
-    rows.append(("unified theory (3-D interaction), Lewis sections", S.raos(hull, om, 0.0, np.pi, warn=False, unified=True)))
+    rows.append(("unified theory (3-D interaction), Lewis sections",
+                 S.raos(hull, om, 0.0, np.pi, warn=False, unified=True)))
     rows.append(("unified theory, close-fit sections", S.raos(hull, om, 0.0, np.pi, warn=False, unified=True,
                                                           sections="closefit")))
     return rows
@@ -111,7 +114,7 @@ def swap_blocks(bem, om, r):
         Bs = np.array([[r.b33[i], r.b35[i]], [r.b53[i], r.b55[i]]])
         Fs = np.array([r.x3[i], r.x5[i]])
 
-        def heave(A, B, f):
+        def heave(A, B, f, w=w):
             return abs(np.linalg.solve(-w**2 * (Mm + A) - 1j * w * B + C, f)[0])
         out.append({"strip": heave(As, Bs, Fs), "capytaine": abs(X[i, 0]),
                     "A from capytaine": heave(Ab[i], Bs, Fs), "B from capytaine": heave(As, Bb[i], Fs),
@@ -140,12 +143,14 @@ def main(argv=None):
     print("\n3. strip theory")
     rows = strip_variants(hull, om)
     for label, r in rows:
-        print(f"  {label:52s} heave {np.round(np.abs(r.heave), 4).tolist()} pitch {np.round(np.abs(r.pitch), 5).tolist()}")
+        print(f"  {label:52s} heave {np.round(np.abs(r.heave), 4).tolist()} "
+              f"pitch {np.round(np.abs(r.pitch), 5).tolist()}")
     r = rows[0][1]
     ru = dict(rows)["unified theory (3-D interaction), Lewis sections"]
     for label, rr in (("strip", r), ("unified", ru)):
         print(f"\nwave loads on the restrained hull, {label} / capytaine (1168 panels): "
-              f"|X3| {np.round(np.abs(rr.x3) / X_ref[:, 2], 3).tolist()}, |X5| {np.round(np.abs(rr.x5) / X_ref[:, 3], 3).tolist()}")
+              f"|X3| {np.round(np.abs(rr.x3) / X_ref[:, 2], 3).tolist()}, "
+              f"|X5| {np.round(np.abs(rr.x5) / X_ref[:, 3], 3).tolist()}")
     print("\n4. which block of the strip-theory equations makes the heave gap: |heave| m/m with one block "
           "taken from capytaine (Lewis sections)")
     sw = swap_blocks(bem_ref, om, r)
