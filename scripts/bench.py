@@ -64,7 +64,8 @@ def naive_loop(sim: Simulator, comps, n: int):
         xr2 = e[2] - h[2] - L.X_B * p[2] + sim.speed * p[1]
         dd = np.array([sim.calm_draught + xr + sim.bow_wave])
         vol, awp = float(tb.volume(dd)[0]), float(tb.waterplane_area(dd)[0])
-        m33, dm, b33, db = float(tb.m33(dd)[0]), float(tb.dm33_dd(dd)[0]), float(tb.b33(dd)[0]), float(tb.db33_dd(dd)[0])
+        m33, dm = float(tb.m33(dd)[0]), float(tb.dm33_dd(dd)[0])
+        b33, db = float(tb.b33(dd)[0]), float(tb.db33_dd(dd)[0])
         fz = (m33 * xr2 + b33 * xr1 + L.RHO * L.G * vol + L.RHO * L.G * awp * e[0] + dm * xr1 * xr1
               + db * xr * xr1 + float(sim.steady.force(dd, sim.speed, np.array([awp]))[0]))
         bc = tb.buoyancy_centroid(dd)[0]
@@ -87,7 +88,7 @@ def timed(f, *a, **k):
 
 
 def case_levels(sim, runs=6, hours=6.0, n=None):
-    peaks, steady_share = [], []
+    peaks = []
     wall = 0.0
     for i in range(runs):
         comps = sim.components(i, n=n)
@@ -164,8 +165,9 @@ def main():
     from visor_mj.visor import load_tables
     s_top = Simulator(sc, steady=L.SteadyForceModel.calibrated(load_tables(), draught_m=None))
     out.append(("F_st: 100 t at the visor top (C 0.222), not at 12 m", case_levels(s_top, hours=h)[1]))
-    out.append(("ship motions: close-fit sections", case_levels(Simulator(sc.with_(ship={"sections": "closefit"})), hours=h)[1]))
-    out.append(("ship motions: ordinary strip theory", case_levels(Simulator(sc.with_(ship={"strip_formulation": "ordinary"})), hours=h)[1]))
+    for label, ship in (("ship motions: close-fit sections", {"sections": "closefit"}),
+                        ("ship motions: ordinary strip theory", {"strip_formulation": "ordinary"})):
+        out.append((label, case_levels(Simulator(sc.with_(ship=ship)), hours=h)[1]))
     print(f"\n| change ({6 * h:g} h per case) | F_Z 1e-3 kN | F_Z 1e-4 kN | change of 1e-4 |\n|---|---:|---:|---:|")
     print(f"| base | {base[0]:.0f} | {base[1]:.0f} | - |")
     for name, l2 in out:

@@ -41,16 +41,17 @@ import warnings  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+from visor_mj.constants import KNOT as KN  # noqa: E402
+from visor_mj.constants import G  # noqa: E402
 from visor_mj.hull import hydrostatics, load_offsets  # noqa: E402
+from visor_mj.loads import LPP  # noqa: E402
+from visor_mj.loads import X_B as XB  # noqa: E402  (visor reference point, m forward of the CG)
 from visor_mj.paths import ESTONIA_DIR  # noqa: E402
 from visor_mj.seastate import draw_components, synthesize  # noqa: E402
 from visor_mj.strip import LewisWarning, raos  # noqa: E402
 from visor_mj.validation import estonia_hull as M  # noqa: E402
 
-G = 9.80665
-KN = 1852.0 / 3600.0
 V15 = 15 * KN
-XB = 137.4 + 3.44 - 63.7  # visor reference point, m forward of the CG (docs/conventions.md)
 OMEGA = np.array([0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 1.0])
 OMEGA_EXTRA = np.array([0.5])  # only to widen the interpolation range of table 3
 OMEGA_BEM_MAX = 0.9  # above this the 15-kn BEM is not mesh-converged (omega_e > 1.5 rad/s, see mesh check)
@@ -245,7 +246,8 @@ def main():
         sl = strip(hull, wl, V)
         for j, w in enumerate(wl):
             k = w**2 / G
-            print(f"  {V / KN:2.0f} kn omega {w:.2f} (lambda/L {2 * np.pi / k / 137.4:.0f}): R3 strip {sl.heave[j]:.3f} "
+            print(f"  {V / KN:2.0f} kn omega {w:.2f} (lambda/L {2 * np.pi / k / LPP:.0f}): "
+                  f"R3 strip {sl.heave[j]:.3f} "
                   f"BEM {l3[j]:.3f}; R5/(-ik) strip {sl.pitch[j] / (-1j * k):.3f} BEM {l5[j] / (-1j * k):.3f}")
 
     # relative motion statistics

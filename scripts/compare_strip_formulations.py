@@ -86,14 +86,16 @@ def relative_motion_records(hull, seeds, hours=6.0, dt=0.05, speed_mps=15 * KN, 
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description="STF vs ordinary strip theory: Wigley III gates and Estonia relative motion")
+    ap = argparse.ArgumentParser(
+        description="STF vs ordinary strip theory: Wigley III gates and Estonia relative motion")
     ap.add_argument("--hours", type=float, default=6.0, help="record length per seed, h (default 6)")
     ap.add_argument("--seeds", type=int, nargs="+", default=list(range(11, 17)), help="seeds (default 11..16)")
     ap.add_argument("--speed-kn", type=float, default=15.0, help="ship speed, kn (default 15)")
     args = ap.parse_args(argv)
 
     print("1. Wigley III, Fn 0.3, head seas: strip theory vs Journee (1992)")
-    print(f"{'quantity':24s} {'lam/L':>6s} {'exp':>7s} {'stf':>7s} {'err_%':>7s} {'ordin':>7s} {'err_%':>7s} {'gate':>5s}")
+    print(f"{'quantity':24s} {'lam/L':>6s} {'exp':>7s} {'stf':>7s} {'err_%':>7s} {'ordin':>7s} {'err_%':>7s} "
+          f"{'gate':>5s}")
     res = {f: wigley_fn03(f) for f in FORMULATIONS}
     for name, rows in res["stf"].items():
         kmin, tol = GATES[name]
@@ -110,7 +112,8 @@ def main(argv=None):
     r_s, rr_s = relative_motion_rao(hull, om, V, math.pi, "stf")
     r_o, rr_o = relative_motion_rao(hull, om, V, math.pi, "ordinary")
     print(f"{'omega_rad_s':>11s} {'omega_e':>8s} {'lam/Lpp':>7s} {'R3_stf':>7s} {'R3_ord':>7s} "
-          f"{'R5L_stf':>7s} {'R5L_ord':>7s} {'ph5_stf':>7s} {'ph5_ord':>7s} {'Rr_stf':>7s} {'Rr_ord':>7s} {'ord/stf':>7s}")
+          f"{'R5L_stf':>7s} {'R5L_ord':>7s} {'ph5_stf':>7s} {'ph5_ord':>7s} {'Rr_stf':>7s} {'Rr_ord':>7s} "
+          f"{'ord/stf':>7s}")
     for i, w in enumerate(om):
         lam = 2 * np.pi * G / w**2 / hull.lpp
         print(f"{w:11.2f} {r_s.omega_e[i]:8.3f} {lam:7.3f} {abs(r_s.heave[i]):7.3f} {abs(r_o.heave[i]):7.3f} "

@@ -13,14 +13,12 @@ Takes about 2 min on one core (capytaine needed: pip install -e '.[bem]').
 from __future__ import annotations
 
 import argparse
-import hashlib
 import datetime as dt
+import hashlib
 import json
 import shlex
 import sys
 from pathlib import Path
-
-import numpy as np
 
 from visor_mj import bem
 from visor_mj.paths import ESTONIA_DIR
@@ -49,7 +47,7 @@ def make_coacd(out_dir: Path, seed: int = 0) -> dict:
     geom = VisorGeometry()
     cdir = out_dir / "coacd"
     cdir.mkdir(parents=True, exist_ok=True)
-    prov = {"created_utc": dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
+    prov = {"created_utc": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
             "coacd_version": getattr(coacd, "__version__", "1.0.x"),
             "thresholds": THRESHOLDS, "seed": seed,
             "command": "python scripts/make_visor_tables.py --only-coacd", "parts": {}}

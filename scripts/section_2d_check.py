@@ -19,8 +19,9 @@ import time
 import numpy as np
 
 from visor_mj.constants import G
+
 # the prisms and their capytaine solve (this docstring is the --help text)
-from visor_mj.validation.sections2d import B2, D, RHO, bem_heave
+from visor_mj.validation.sections2d import B2, RHO, D, bem_heave
 
 
 def main(argv=None):

@@ -27,8 +27,15 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
 from visor_mj.constants import G  # noqa: E402
-from visor_mj.validation.wigley import (GATES, compare, load_data, wigley_bem_heave,  # noqa: E402
-                                        wigley_bem_wave_loads, wigley_hull, write_wigley_offsets)
+from visor_mj.validation.wigley import (  # noqa: E402
+    GATES,
+    compare,
+    load_data,
+    wigley_bem_heave,
+    wigley_bem_wave_loads,
+    wigley_hull,
+    write_wigley_offsets,
+)
 
 DATA = ROOT / "tests" / "data" / "wigley_journee1992.json"
 

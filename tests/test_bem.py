@@ -8,7 +8,6 @@ import pytest
 cpt = pytest.importorskip("capytaine")
 
 from visor_mj import bem  # noqa: E402
-from visor_mj.paths import ESTONIA_DIR  # noqa: E402
 from visor_mj.visor import VisorGeometry, load_tables, visor_mesh  # noqa: E402
 
 # Hulme, A. (1982) "The wave forces acting on a floating hemisphere undergoing forced periodic

@@ -240,9 +240,7 @@ def test_shipped_cases_load_with_the_scenario_reader():
 
 
 def test_sspa_cli_on_the_synthetic_simulator(capsys):
-    import argparse
-    from visor_mj.cli import build_parser
-    from visor_mj.cli import sspa
+    from visor_mj.cli import build_parser, sspa
 
     def sim(sc, run=0, progress=False):
         rng = np.random.default_rng(sc.seed(run))

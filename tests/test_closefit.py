@@ -28,9 +28,21 @@ import pytest
 
 from visor_mj.errors import VisorInputError
 from visor_mj.hull import load_offsets
-from visor_mj.strip import (LewisWarning, _ut_solve, closefit_map, closefit_maps, conformal_added_mass_infinite,
-                            conformal_admissible, conformal_area, conformal_contour, conformal_heave_coefficients,
-                            lewis_coefficients, lewis_heave_coefficients, raos, section_data)
+from visor_mj.strip import (
+    LewisWarning,
+    _ut_solve,
+    closefit_map,
+    closefit_maps,
+    conformal_added_mass_infinite,
+    conformal_admissible,
+    conformal_area,
+    conformal_contour,
+    conformal_heave_coefficients,
+    lewis_coefficients,
+    lewis_heave_coefficients,
+    raos,
+    section_data,
+)
 from visor_mj.validation.sections2d import bem_heave
 from visor_mj.validation.wigley import GATES, compare, load_data, wigley_bem_heave, wigley_hull
 

@@ -16,7 +16,6 @@ from visor_mj.strip import LewisWarning, raos
 from visor_mj.validation import estonia_hull as M
 from visor_mj.visor import VisorGeometry
 
-
 G = 9.80665
 
 

@@ -38,7 +38,7 @@ def test_umask_is_read_without_changing_it(umask):
 
 
 def test_atomic_writers_honour_the_umask(tmp_path, umask):
-    from visor_mj import campaign             # the campaign's writers are the same helpers
+    from visor_mj import campaign  # the campaign's writers are the same helpers
 
     campaign.atomic_write_text(tmp_path / "a.txt", "x\n")
     campaign.atomic_write_bytes(tmp_path / "b.bin", b"\0")

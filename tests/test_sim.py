@@ -1,5 +1,4 @@
 """The MuJoCo hull-visor-lock model and the exact/fast simulation paths (visor_mj.sim)."""
-import math
 
 import mujoco
 import numpy as np

@@ -23,8 +23,16 @@ import pytest
 
 from visor_mj.errors import VisorInputError
 from visor_mj.hull import load_offsets
-from visor_mj.strip import (LewisWarning, lewis_coefficients, lewis_contour, lewis_heave_coefficients,
-                            radiated_wave_damping, raos, semicircle_heave_coefficients, sigma_bounds)
+from visor_mj.strip import (
+    LewisWarning,
+    lewis_coefficients,
+    lewis_contour,
+    lewis_heave_coefficients,
+    radiated_wave_damping,
+    raos,
+    semicircle_heave_coefficients,
+    sigma_bounds,
+)
 from visor_mj.validation.wigley import compare, load_data, wigley_bem_heave, wigley_fn03, wigley_hull
 
 DATA = Path(__file__).resolve().parent / "data"
@@ -330,8 +338,8 @@ def test_a_positive_rao_argument_is_a_phase_lag_as_documented():
     """xi = Re[R A exp(-i omega_e t)]: with arg R > 0 the response peaks arg R / omega_e *after* the
     wave crest at the origin, a lag. The docstrings said "phase lead" (issue 14, item 7)."""
     import visor_mj.strip as strip
-    from visor_mj.cli import build_parser
     from visor_mj import seastate as ss
+    from visor_mj.cli import build_parser
 
     comps = ss.draw_components("jonswap", 4.0, 8.0, n=1, seed=3)
     V, mu = 7.7, math.pi

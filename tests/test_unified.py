@@ -27,8 +27,15 @@ from scipy import integrate
 from visor_mj.errors import VisorInputError
 from visor_mj.hull import hydrostatics, load_offsets
 from visor_mj.paths import ESTONIA_DIR
-from visor_mj.strip import (LewisWarning, interaction_matrix, raos, section_data, unified_lambda,
-                            unified_radiation, conformal_heave_coefficients)
+from visor_mj.strip import (
+    LewisWarning,
+    conformal_heave_coefficients,
+    interaction_matrix,
+    raos,
+    section_data,
+    unified_lambda,
+    unified_radiation,
+)
 from visor_mj.validation.wigley import load_data, wigley_bem_heave, wigley_bem_wave_loads, wigley_hull
 
 DATA = Path(__file__).resolve().parent / "data"

@@ -5,8 +5,6 @@ drawn wave must be the run's wave (same components, VALC106 eq. 1-2).
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
@@ -101,8 +99,7 @@ def test_video_cli_writes_a_playable_mp4(backend, tmp_path):
     import imageio.v3 as iio
     import xarray as xr
 
-    from visor_mj.cli import build_parser
-    from visor_mj.cli import video
+    from visor_mj.cli import build_parser, video
 
     def sim(sc, run=0, progress=False):
         s = _series(n=200, t0=50.0, dt=0.05)
@@ -206,8 +203,7 @@ def test_video_cli_summary_does_not_depend_on_fps(backend, tmp_path, capsys):
 
     import xarray as xr
 
-    from visor_mj.cli import build_parser
-    from visor_mj.cli import video
+    from visor_mj.cli import build_parser, video
 
     def sim(sc, run=0, progress=False):
         s = _series(n=200, t0=50.0, dt=0.05)

@@ -14,10 +14,10 @@ from visor_mj.errors import VisorInputError
 from visor_mj.paths import ESTONIA_DIR
 from visor_mj.visor import (
     FP_X,
-    G,
     HYDRO_COLUMNS,
     RHO_SEA,
     VISOR_CENTRE_X,
+    G,
     VisorAttachments,
     VisorGeometry,
     VisorTables,

@@ -6,8 +6,7 @@ import math
 
 import numpy as np
 
-from visor_mj.seastate import (draw_components, jonswap, spectral_moment, synthesize,
-                               wave_record_summary)
+from visor_mj.seastate import draw_components, jonswap, spectral_moment, synthesize, wave_record_summary
 
 hs, t0 = 4.0, 8.0
 comps = draw_components("jonswap", hs=hs, t0=t0, n=20, seed=11)   # the base case's first seed

@@ -18,10 +18,10 @@ from pathlib import Path
 
 import numpy as np
 
+from .constants import G
 from .errors import VisorInputError, require_positive
 from .fileio import atomic_write_text
 from .visor import (
-    G,
     HYDRO_COLUMNS,
     HYDROSTATICS_COLUMNS,
     RHO_SEA,
@@ -244,7 +244,7 @@ def build_tables(source=None, out_dir=None, n: int = DEFAULT_N, levels: int = DE
     z_top = float(mesh.vertices[:, 2].max())
     if int(levels) < 12:
         raise VisorInputError(f"levels must be >= 12 (VALC106 §3.3.1 needs the range covered), got {levels}")
-    t0 = _dt.datetime.now(_dt.timezone.utc)
+    t0 = _dt.datetime.now(_dt.UTC)
 
     d_tab = table_draughts(z_low, z_top, step)
     hs = hydrostatics_by_clipping(mesh, d_tab)
@@ -307,7 +307,7 @@ def build_tables(source=None, out_dir=None, n: int = DEFAULT_N, levels: int = DE
         "cubic_fit_m33": [float(c) for c in tables.m33_coeffs],
         "cubic_fit_b33": [float(c) for c in tables.b33_coeffs],
         "cubic_fit_variable": "u = draught - z_low [m]; value = c1 u + c2 u^2 + c3 u^3",
-        "elapsed_s": round((_dt.datetime.now(_dt.timezone.utc) - t0).total_seconds(), 1),
+        "elapsed_s": round((_dt.datetime.now(_dt.UTC) - t0).total_seconds(), 1),
     }
     atomic_write_text(out_dir / "visor_hydro_provenance.json", json.dumps(prov, indent=2) + "\n")
     return prov

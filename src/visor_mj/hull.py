@@ -36,9 +36,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import VisorInputError
 from .constants import G  # noqa: F401
-
+from .errors import VisorInputError
 
 #: How far (fraction of Lpp) the perpendiculars may lie outside the stations, and (4 times it)
 #: how much longer than Lpp the stations may be.

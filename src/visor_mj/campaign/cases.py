@@ -111,5 +111,3 @@ def resolve_cases(names: Sequence[str] | None, folder=None) -> list[CaseSpec]:
             seen.add(s.name)
             uniq.append(s)
     return uniq
-
-

@@ -308,4 +308,3 @@ def _write_table_4_2(rows: list[dict], out: Path) -> None:
           "| Heading [deg] | Speed [kn] | T0 [s] | Encounters in 24 h |", "|---|---|---|---|"]
     md += [f"| {a:g} | {b:g} | {c:g} | {d:,.0f} |" for a, b, c, d, _ in t42]
     atomic_write_text(out / "table_4_2.md", "\n".join(md) + "\n")
-

@@ -8,7 +8,6 @@ and writes a figure (load history of the largest event, App. 1 style, and the ex
 from __future__ import annotations
 
 import time
-from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
@@ -37,8 +36,8 @@ def register(sub) -> None:
 def run(a) -> int:
     from .. import stats
     from ..campaign import check_writable, plot_exceedance, plot_time_history
-    from ..fileio import atomic_savefig, atomic_write_text
     from ..errors import VisorInputError, require_positive
+    from ..fileio import atomic_savefig, atomic_write_text
     from ..scenario import default_scenario
     from ..sim import simulate
 
@@ -64,10 +63,13 @@ def run(a) -> int:
         ("simulated", f"{duration / 3600:.2f} h in {wall:.1f} s wall (fast path)"),
         ("wave encounters", f"{n}  ({stats.encounters_per_24h(n, duration):,.0f} per 24 h)"),
         ("largest F_Z", f"{fz.max():,.0f} kN  (eq. 7, incl. -m_v g = -{sc_weight_kN():.0f} kN)"),
-        ("  at that peak", f"impact {at.get('f_impact_kN', np.nan):,.0f}, hydrostatic {at.get('f_hydrostatic_kN', np.nan):,.0f}, "
-                           f"Froude-Krylov {at.get('f_froude_krylov_kN', np.nan):,.0f}, radiation {at.get('f_radiation_kN', np.nan):,.0f}, "
+        ("  at that peak", f"impact {at.get('f_impact_kN', np.nan):,.0f}, "
+                           f"hydrostatic {at.get('f_hydrostatic_kN', np.nan):,.0f}, "
+                           f"Froude-Krylov {at.get('f_froude_krylov_kN', np.nan):,.0f}, "
+                           f"radiation {at.get('f_radiation_kN', np.nan):,.0f}, "
                            f"steady {at.get('f_steady_kN', np.nan):,.0f} kN"),
-        ("  kinematics", f"relative motion {pk['rel_motion_m'][i]:.2f} m, water level {pk['draught_m'][i]:.2f} m above baseline"),
+        ("  kinematics", f"relative motion {pk['rel_motion_m'][i]:.2f} m, "
+                         f"water level {pk['draught_m'][i]:.2f} m above baseline"),
         ("F_Z level P=1e-2", f"{float(stats.level_at(fz, 1e-2, method='empirical')):,.0f} kN per encounter"),
         ("  horizontal", f"F_x {at.get('fx_kN', np.nan):,.0f} kN at that peak (negative: aft)"),
         ("opening moment", f"max {pk['opening_moment_kNm'].max():,.0f} kNm about the hinge axis (positive opening)"),
@@ -107,7 +109,7 @@ def run(a) -> int:
 
 
 def sc_weight_kN() -> float:
-    from ..loads import G, VISOR_MASS
+    from ..loads import VISOR_MASS, G
 
     return VISOR_MASS * G / 1e3
 

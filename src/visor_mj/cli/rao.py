@@ -8,11 +8,10 @@ import warnings
 
 import numpy as np
 
+from ..constants import KNOT, G  # noqa: F401
 from ..errors import VisorInputError, require_heading
 from ..fileio import check_figure_path
-from ..constants import G, KNOT  # noqa: F401
 from .helpfmt import DefaultsHelpFormatter
-
 
 
 def register(subparsers) -> None:
@@ -33,8 +32,8 @@ def register(subparsers) -> None:
     p.add_argument("offsets", help="offsets TOML file (format: README, 'Hull, hydrostatics and strip-theory motions')")
     sp = p.add_mutually_exclusive_group()
     sp.add_argument("--speed-kn", type=float, default=None, help="ship speed, knots (default 0)")
-    sp.add_argument("--froude", type=float, default=None, help="ship speed as Froude number V / sqrt(g Lpp), instead of --speed-kn "
-                                                                   "(default: not used)")
+    sp.add_argument("--froude", type=float, default=None,
+                    help="ship speed as Froude number V / sqrt(g Lpp), instead of --speed-kn (default: not used)")
     p.add_argument("--heading", type=float, default=180.0,
                    help="wave direction relative to the ship's +x, degrees (180 head seas, 150 bow seas)")
     fr = p.add_mutually_exclusive_group(required=True)

@@ -31,7 +31,8 @@ def register(subparsers):
     t.add_argument("--mesh", type=Path, default=None,
                    help="user visor mesh (STL/OBJ/PLY, metres, hull frame: x from AP, z above baseline; closed "
                         "with its back bulkhead; default: the parametric MV Estonia visor)")
-    t.add_argument("--out", type=Path, default=None, help="output folder (default: models/estonia; with --mesh: ./visor_tables)")
+    t.add_argument("--out", type=Path, default=None,
+                   help="output folder (default: models/estonia; with --mesh: ./visor_tables)")
     t.add_argument("--coarse", action="store_true", help="coarse panels: quick, about 1 %% less accurate")
     from ..bem import COARSE_N, DEFAULT_N
 
@@ -106,9 +107,8 @@ def plot_tables(tables, path):
 
 
 def _plot(args):
-    from ..visor import load_tables
-
     from ..fileio import check_figure_path
+    from ..visor import load_tables
 
     path = check_figure_path(args.file, "plot file")
     tables = load_tables(args.tables)

@@ -159,8 +159,9 @@ def wigley_bem_body(nx=60, nz=12, L=3.0, B=0.3, d=0.1875, rotation_center=(0.0, 
                 faces.append(q if s == 1 else q[::-1])
     cpt.set_logging("ERROR")
     mesh = cpt.Mesh(np.array(verts), np.array(faces))
-    return cpt.FloatingBody(mesh=mesh, lid_mesh=mesh.generate_lid(z=-0.01 * d),
-                            dofs=cpt.rigid_body_dofs(rotation_center=rotation_center)).with_only_dofs(["Heave", "Pitch"])
+    body = cpt.FloatingBody(mesh=mesh, lid_mesh=mesh.generate_lid(z=-0.01 * d),
+                            dofs=cpt.rigid_body_dofs(rotation_center=rotation_center))
+    return body.with_only_dofs(["Heave", "Pitch"])
 
 
 def wigley_bem_heave(omega_prime, nx=60, nz=12, L=3.0, rho=1000.0, *, data):
