@@ -16,12 +16,7 @@ class VisorInputError(ValueError):
 
 def require_positive(name: str, value: Any, *, allow_zero: bool = False) -> float:
     """Return ``value`` as float, or raise :class:`VisorInputError` naming ``name``."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise VisorInputError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(v):
-        raise VisorInputError(f"{name} must be finite, got {value!r}")
+    v = require_finite(name, value)
     if v < 0 or (v == 0 and not allow_zero):
         bound = ">= 0" if allow_zero else "> 0"
         raise VisorInputError(f"{name} must be {bound}, got {value!r}")

@@ -13,22 +13,20 @@ from ..errors import VisorInputError, require_heading
 from ..fileio import check_figure_path
 from .helpfmt import DefaultsHelpFormatter
 
+DESCRIPTION = (
+    "Heave (m/m) and pitch (rad/m, bow up) response amplitude operators by linear strip theory "
+    "(Salvesen-Tuck-Faltinsen 1970 or ordinary strip theory; Lewis or close-fit sections; "
+    "Ursell-Tasai multipoles; VALC106 §2.3, §3.2); at zero speed optionally with the 3-D "
+    "interaction of unified theory (--unified). "
+    "Phases are the phase lag behind the wave crest at the CG's station (VALC106 eq. 4; "
+    "positive: the motion peaks after the crest). "
+    "lambda/L uses L = Lpp."
+)
+
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser(
-        "rao",
-        help="heave and pitch RAOs of a hull from its offsets file",
-        description=(
-            "Heave (m/m) and pitch (rad/m, bow up) response amplitude operators by linear strip theory "
-            "(Salvesen-Tuck-Faltinsen 1970 or ordinary strip theory; Lewis or close-fit sections; "
-            "Ursell-Tasai multipoles; VALC106 §2.3, §3.2); at zero speed optionally with the 3-D "
-            "interaction of unified theory (--unified). "
-            "Phases are the phase lag behind the wave crest at the CG's station (VALC106 eq. 4; "
-            "positive: the motion peaks after the crest). "
-            "lambda/L uses L = Lpp."
-        ),
-        formatter_class=DefaultsHelpFormatter,
-    )
+    p = subparsers.add_parser("rao", help="heave and pitch RAOs of a hull from its offsets file",
+                              description=DESCRIPTION, formatter_class=DefaultsHelpFormatter)
     p.add_argument("offsets", help="offsets TOML file (format: README, 'Hull, hydrostatics and strip-theory motions')")
     sp = p.add_mutually_exclusive_group()
     sp.add_argument("--speed-kn", type=float, default=None, help="ship speed, knots (default 0)")

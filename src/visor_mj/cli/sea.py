@@ -10,17 +10,15 @@ from ..errors import VisorInputError, require_finite, require_heading, require_p
 from ..fileio import check_figure_path
 from .helpfmt import DefaultsHelpFormatter
 
+DESCRIPTION = (
+    "Synthesise a long-crested irregular sea (VALC106 eq. 1-3) and report its statistics at a "
+    "point (x, y) of the frame moving with the ship: encounters per 24 h (zero up-crossings of "
+    "eta), measured Hs (4 std) and the mean encounter period.")
+
 
 def register(sub) -> None:
-    p = sub.add_parser(
-        "sea",
-        help="synthesise the irregular sea at a point of the moving frame",
-        description=(
-            "Synthesise a long-crested irregular sea (VALC106 eq. 1-3) and report its statistics at a "
-            "point (x, y) of the frame moving with the ship: encounters per 24 h (zero up-crossings of "
-            "eta), measured Hs (4 std) and the mean encounter period."),
-        formatter_class=DefaultsHelpFormatter,
-    )
+    p = sub.add_parser("sea", help="synthesise the irregular sea at a point of the moving frame",
+                       description=DESCRIPTION, formatter_class=DefaultsHelpFormatter)
     p.add_argument("--hs", type=float, default=4.0, help="significant wave height Hs, m")
     p.add_argument("--t0", type=float, default=None,
                    help="modal (peak) period T0, s (default 8 unless --t1 is given)")

@@ -30,13 +30,15 @@ FORMULATIONS = ("stf", "ordinary")
 
 
 @dataclass
-class RAOResult:
+class RAOResult(Coefficients):
     """Heave and pitch response of a ship in regular waves (strip theory; ``formulation`` says which).
 
-    Arrays have the shape of ``omega``. heave (m/m) and pitch (rad/m, bow up) are complex: their
-    argument is the phase lag behind the wave crest at the moving-frame origin (VALC106 eq. 4),
-    time dependence exp(-i omega_e t): xi = |R| a cos(-omega_e t + eps + arg R), so a positive
-    argument is a response peaking arg R / omega_e after the crest. Coefficients are about the CG's
+    The formulation's :class:`~visor_mj.strip.terms.Coefficients` (a33 ... b55, x3, x5) with the
+    motions, the frequencies and the ship. Arrays have the shape of ``omega``. heave (m/m) and
+    pitch (rad/m, bow up) are complex: their argument is the phase lag behind the wave crest at
+    the moving-frame origin (VALC106 eq. 4), time dependence exp(-i omega_e t):
+    xi = |R| a cos(-omega_e t + eps + arg R), so a positive argument is a response peaking
+    arg R / omega_e after the crest. Coefficients are about the CG's
     station (moving frame). :meth:`to_dataset` gives the result as an xarray Dataset.
     """
 
@@ -47,16 +49,6 @@ class RAOResult:
     heading_rad: float
     heave: np.ndarray
     pitch: np.ndarray
-    a33: np.ndarray
-    b33: np.ndarray
-    a35: np.ndarray
-    b35: np.ndarray
-    a53: np.ndarray
-    b53: np.ndarray
-    a55: np.ndarray
-    b55: np.ndarray
-    x3: np.ndarray
-    x5: np.ndarray
     x3_fk: np.ndarray
     x5_fk: np.ndarray
     mass_kg: float
@@ -105,28 +97,35 @@ class RAOResult:
 
         coords, data, attrs = {}, {}, {"title": "visor-mj strip-theory heave and pitch RAOs",
                                        "Conventions": CONVENTIONS}
-        for f in fields(self):
-            units, long_name = RAO_ATTRS[f.name]
-            value = getattr(self, f.name)
+        for name in _field_names():
+            units, long_name = RAO_ATTRS[name]
+            value = getattr(self, name)
             if units is None:
-                attrs[f.name] = int(value) if isinstance(value, (bool, np.bool_)) else value
+                attrs[name] = int(value) if isinstance(value, (bool, np.bool_)) else value
                 continue
             meta = {"units": units, "long_name": long_name}
             if np.ndim(value) == 0:
-                data[f.name] = xr.DataArray(value, attrs=meta)
-            elif f.name in ("omega", "omega_e", "k"):
-                coords[f.name] = xr.DataArray(np.ravel(value), dims="omega", attrs=meta)
+                data[name] = xr.DataArray(value, attrs=meta)
+            elif name in ("omega", "omega_e", "k"):
+                coords[name] = xr.DataArray(np.ravel(value), dims="omega", attrs=meta)
             else:
-                data[f.name] = xr.DataArray(np.ravel(value), dims="omega", attrs=meta)
+                data[name] = xr.DataArray(np.ravel(value), dims="omega", attrs=meta)
         return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _field_names() -> list[str]:
+    """The fields of RAOResult in the order of :data:`visor_mj.attributes.RAO_ATTRS`."""
+    names = {f.name for f in fields(RAOResult)}
+    return [n for n in RAO_ATTRS if n in names]
 
 
 def _field_docs() -> str:
     """The "Fields" section of the RAOResult docstring, from :data:`visor_mj.attributes.RAO_ATTRS`."""
     lines = ["", "    Fields (units and descriptions: :data:`visor_mj.attributes.RAO_ATTRS`)", "    ------"]
-    for f in fields(RAOResult):
-        units, long_name = RAO_ATTRS[f.name]
-        lines.append(f"    {f.name} : {f.type}" + (f", {units}" if units else ""))
+    types = {f.name: f.type for f in fields(RAOResult)}
+    for name in _field_names():
+        units, long_name = RAO_ATTRS[name]
+        lines.append(f"    {name} : {types[name]}" + (f", {units}" if units else ""))
         lines.append(f"        {long_name}")
     return "\n".join(lines) + "\n"
 

@@ -58,7 +58,7 @@ class Coefficients:
     x5: np.ndarray
 
     def __add__(self, other: Coefficients) -> Coefficients:
-        return Coefficients(**{f.name: getattr(self, f.name) + getattr(other, f.name) for f in fields(self)})
+        return Coefficients(**{f.name: getattr(self, f.name) + getattr(other, f.name) for f in fields(Coefficients)})
 
 
 @dataclass

@@ -4,18 +4,10 @@ Hull frame (docs/conventions.md): x forward from the AP, y to port, z up from th
 
 Geometry
 --------
-The visor is the part of the bow forward of a vertical back bulkhead at ``x_bulkhead`` and above
-a sharp lower end at ``z_low`` (the stem foot on the forepeak deck), up to ``z_top``
-(VALC106 §3.3.1, Fig. 3.4: "the back bulkhead is vertical and the lower end is sharp"). At height
-z its waterline runs from the bulkhead, where the half-breadth is ``b(z)``, to the stem at
-``x_stem(z)``; the half-breadth along the waterline is
-
-    y(x, z) = b(z) * (1 - s**q),   s = (x - x_bulkhead) / (x_stem(z) - x_bulkhead),
-
-with V-type sections at the bulkhead, b(z) = b_top * ((z - z_low)/(z_top - z_low))**p
-(p > 1 puts the wide flare high up). The stem is straight from (x_stem_foot, z_low) to
-(x_stem_top, z_top). The waterplane area and the submerged volume then have closed forms
-(:meth:`VisorGeometry.waterplane_area_exact`, :meth:`VisorGeometry.volume_exact`).
+The visor is the part of the bow forward of a vertical back bulkhead and above a sharp lower end
+(VALC106 §3.3.1, Fig. 3.4), with V-type sections and a straight raked stem; its shape functions
+and closed-form hydrostatics are :class:`VisorGeometry` (:mod:`visor_mj.visor.geometry`, whose
+docstring gives the formulas).
 
 The hull generator for MV Estonia takes the bow forward of the bulkhead and above ``z_low`` from
 :meth:`VisorGeometry.half_breadth`, so the visor fits the hull by construction: same stem

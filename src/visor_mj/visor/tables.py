@@ -178,27 +178,32 @@ class VisorTables:
         u, d = self._u(d)
         return np.where(d <= self.z_low, 0.0, np.interp(u + self.z_low, self._d, self._awp))
 
+    def _fit(self, coeffs, d):
+        """A cubic fit at d: 0 below z_low, clamped above z_top."""
+        u, d = self._u(d)
+        return np.where(d <= self.z_low, 0.0, self._poly(coeffs, u))
+
+    def _fit_slope(self, coeffs, d):
+        """The derivative of a cubic fit at d: 0 below z_low and above z_top."""
+        u, d = self._u(d)
+        inside = (d > self.z_low) & (d < self.z_top)
+        return np.where(inside, self._dpoly(coeffs, u), 0.0)
+
     def m33(self, d):
         """Heave added mass m33(d), kg: cubic fit (VALC106 §3.3.1, eq. 9)."""
-        u, d = self._u(d)
-        return np.where(d <= self.z_low, 0.0, self._poly(self.m33_coeffs, u))
+        return self._fit(self.m33_coeffs, d)
 
     def dm33_dd(self, d):
         """dm33/dz at d, kg/m (VALC106 eq. 15); 0 below z_low and above z_top."""
-        u, d = self._u(d)
-        inside = (d > self.z_low) & (d < self.z_top)
-        return np.where(inside, self._dpoly(self.m33_coeffs, u), 0.0)
+        return self._fit_slope(self.m33_coeffs, d)
 
     def b33(self, d):
         """Heave damping b33(d), kg/s: cubic fit (VALC106 §3.3.1, eq. 9)."""
-        u, d = self._u(d)
-        return np.where(d <= self.z_low, 0.0, self._poly(self.b33_coeffs, u))
+        return self._fit(self.b33_coeffs, d)
 
     def db33_dd(self, d):
         """db33/dz at d, kg/(m s) (VALC106 eq. 15); 0 below z_low and above z_top."""
-        u, d = self._u(d)
-        inside = (d > self.z_low) & (d < self.z_top)
-        return np.where(inside, self._dpoly(self.b33_coeffs, u), 0.0)
+        return self._fit_slope(self.b33_coeffs, d)
 
     def m11(self, d):
         """Surge added mass m11(d), kg (linear interpolation of the panel-method table)."""
