@@ -80,7 +80,8 @@ def test_the_orbital_velocity_is_the_deep_water_one_of_each_component():
     np.testing.assert_allclose(ch["w"][0], a * w0 * np.sin(theta), atol=1e-12)
 
 
-def _coeffs(d=np.linspace(6.5, 15.4, 12)):
+def _coeffs():
+    d = np.linspace(6.5, 15.4, 12)
     u = d - d[0]
     # linear in the water level, which the monotone cubics reproduce exactly
     lin = {"a_z3": 1e3 * u, "a_x3": -300 * u, "a_t3": 2e3 * u, "b_z3": 50 * u, "b_x3": -10 * u, "b_t3": 90 * u}

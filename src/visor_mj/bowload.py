@@ -61,11 +61,28 @@ from typing import Protocol
 import numpy as np
 
 from .errors import VisorInputError
-from .loads import (G, KNOT, LCG, RHO, STEADY_REFERENCE_DRAUGHT_M, STEADY_REFERENCE_KN, STEADY_REFERENCE_N,
-                    TERM_KEYS, VISOR_MASS, X_B, FastTables, PressureTable, _clip_below, _coeffs, relative_motion,
-                    trim_draught, visor_draught)
+from .loads import (
+    KNOT,
+    LCG,
+    RHO,
+    STEADY_REFERENCE_DRAUGHT_M,
+    STEADY_REFERENCE_KN,
+    STEADY_REFERENCE_N,
+    TERM_KEYS,
+    VISOR_MASS,
+    X_B,
+    FastTables,
+    G,
+    PressureTable,
+    _clip_below,
+    _coeffs,
+    relative_motion,
+    trim_draught,
+    visor_draught,
+)
 
-__all__ = ["BowTablesLike", "BowCoefficients", "load_bow_coefficients", "RelativeFlowTable", "momentum_vector", "bow_loads", "IMPACT_MODES",
+__all__ = ["BowTablesLike", "BowCoefficients", "load_bow_coefficients", "RelativeFlowTable", "momentum_vector",
+           "bow_loads", "IMPACT_MODES",
            "FROUDE_KRYLOV_MODES", "flow_coefficients"]
 
 #: ``impact``: the non-linear momentum terms always (VALC106) or only while the water rises.
@@ -130,7 +147,7 @@ class BowCoefficients:
                         if k.startswith("b_")})
 
     @classmethod
-    def from_csv(cls, path=None) -> "BowCoefficients":
+    def from_csv(cls, path=None) -> BowCoefficients:
         """Read the shipped table (default ``models/estonia/visor_bow_hydro.csv`` and its provenance)."""
         import json
         from pathlib import Path
@@ -153,7 +170,7 @@ class BowCoefficients:
         inf = {k: sign[k] * cols[c] for k, c in _INF.items()}
         return cls(cols["d_m"], lin, inf, (hinge[0], hinge[2]))
 
-    def moved_to(self, hinge) -> "BowCoefficients":
+    def moved_to(self, hinge) -> BowCoefficients:
         """The same coefficients with the moments taken about another hinge axis (x, z), hull frame:
         M' = M + (h − h') × F."""
         rx, rz = self.hinge[0] - float(hinge[0]), self.hinge[1] - float(hinge[1])
@@ -282,7 +299,7 @@ class RelativeFlowTable:
         return out
 
     def calibrated(self, force_N: float = STEADY_REFERENCE_N, speed_kn: float = STEADY_REFERENCE_KN,
-                   draught_m: float = STEADY_REFERENCE_DRAUGHT_M, rho: float = RHO) -> "RelativeFlowTable":
+                   draught_m: float = STEADY_REFERENCE_DRAUGHT_M, rho: float = RHO) -> RelativeFlowTable:
         """A copy with C_p set so that the calm-water vertical force at ``draught_m`` and ``speed_kn`` is
         ``force_N`` (VALC106 §3.3.4: about 100 t at 15 kn at a large bow submergence). **Calibrated.**"""
         _, fz, _ = self.integrals(np.array([draught_m]), np.array([np.pi]))

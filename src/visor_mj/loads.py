@@ -62,22 +62,21 @@ from typing import Protocol
 
 import numpy as np
 
+from .constants import KNOT, LPP, RHO_BALTIC, X_VISOR, G  # noqa: F401
 from .errors import VisorInputError, require_finite
 from .fileio import atomic_write_text
-from .constants import G, KNOT, RHO_BALTIC  # noqa: F401
 from .paths import ESTONIA_DIR
 
 #: Water density used by VALC106 (1.01 t/m³), kg/m³.
 RHO = RHO_BALTIC
 #: Visor mass (VALC106 eq. 7), kg.
 VISOR_MASS = 60000.0
-#: MV Estonia (VALC106 Table 2.4): Lpp, draughts at AP and FP, LCG from AP (m).
-LPP = 137.4
+#: MV Estonia (VALC106 Table 2.4): Lpp (visor_mj.constants), draughts at AP and FP, LCG from AP (m).
 T_AFT = 5.75
 T_FWD = 5.25
 LCG = 63.7
 #: The visor reference station, 3.44 m forward of the FP (VALC106 §3.3), m from AP (hull frame).
-X_B_HULL = LPP + 3.44
+X_B_HULL = X_VISOR
 #: ... and in the moving frame (x from the CG's station), m.
 X_B = X_B_HULL - LCG
 #: VALC106 §5: "0.33 m must be added to the nominal bow wave heights ... due to the actual stern trim".
@@ -736,13 +735,13 @@ def write_tables(out_dir=None, tables=None, speeds_kn=(10.0, 12.0, 15.0, 20.0)):
 
     Regenerate with ``python -c "from visor_mj.loads import write_tables; write_tables()"``.
     """
-    import platform
+    from .provenance import versions
 
-    from . import __version__
     out = Path(out_dir) if out_dir is not None else ESTONIA_DIR
     out.mkdir(parents=True, exist_ok=True)
     atomic_write_text(out / "bow_wave.csv",
-                      "# VALC106 Table 4.1 nominal bow-wave heights; the 0.33 m trim correction (§5) is added separately\n"
+                      "# VALC106 Table 4.1 nominal bow-wave heights; "
+                      "the 0.33 m trim correction (§5) is added separately\n"
                       "speed_kn,bow_wave_m\n10,0.40\n12,0.65\n15,1.00\n")
     if tables is None:
         from .visor import load_tables
@@ -762,13 +761,14 @@ def write_tables(out_dir=None, tables=None, speeds_kn=(10.0, 12.0, 15.0, 20.0)):
         "coefficient_C": model.coefficient,
         "rho_kg_m3": model.rho,
         "reference_draught_m": STEADY_REFERENCE_DRAUGHT_M,
-        "waterplane_area_reference_m2": float(np.asarray(tables.waterplane_area(np.array([STEADY_REFERENCE_DRAUGHT_M])))[0]),
+        "waterplane_area_reference_m2": float(
+            np.asarray(tables.waterplane_area(np.array([STEADY_REFERENCE_DRAUGHT_M])))[0]),
         "waterplane_area_top_m2": float(np.asarray(tables.waterplane_area(np.array([tables.z_top])))[0]),
         "f_st_20kn_top_kN": float(F[-1, -1] / 1e3) if speeds_kn[-1] == 20.0 else None,
         "bow_wave": {"source": "VALC106 Table 4.1", "speed_kn": [10, 12, 15], "bow_wave_m": [0.4, 0.65, 1.0],
                      "trim_correction_m": TRIM_CORRECTION_M},
         "inputs": ["models/estonia/visor_hydro.csv (visor_mj.visor.load_tables)"],
-        "versions": {"visor_mj": __version__, "numpy": np.__version__, "python": platform.python_version()},
+        "versions": versions(),
         "command": 'python -c "from visor_mj.loads import write_tables; write_tables()"',
     }
     atomic_write_text(out / "steady_force.json", json.dumps(prov, indent=2) + "\n")

@@ -174,7 +174,7 @@ class Scenario:
         d["sea"]["seeds"] = list(self.sea.seeds)
         return d
 
-    def with_(self, **sections) -> "Scenario":
+    def with_(self, **sections) -> Scenario:
         """Copy with some fields replaced, e.g. ``sc.with_(run={"hours": 1}, sea={"hs": 5.5})``."""
         kw = {}
         for sec, vals in sections.items():

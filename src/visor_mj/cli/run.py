@@ -31,9 +31,12 @@ def register(subparsers):
                                      + scenario_schema())
     p.add_argument("scenario", help="scenario TOML file")
     p.add_argument("--out", required=True, help="output folder (created if missing)")
-    p.add_argument("--method", choices=("fast", "exact"), default=None, help="override run.method (default: the scenario's)")
-    p.add_argument("--runs", type=int, default=None, help="simulate only the first N runs (default: all the scenario's runs)")
-    p.add_argument("--hours", type=float, default=None, help="override run.hours, hours per run (default: the scenario's)")
+    p.add_argument("--method", choices=("fast", "exact"), default=None,
+                   help="override run.method (default: the scenario's)")
+    p.add_argument("--runs", type=int, default=None,
+                   help="simulate only the first N runs (default: all the scenario's runs)")
+    p.add_argument("--hours", type=float, default=None,
+                   help="override run.hours, hours per run (default: the scenario's)")
     p.add_argument("--workers", type=int, default=1, metavar="N",
                    help="simulate the runs on N worker processes forked from one prepared simulator "
                         "(threads on other systems than Linux); same results bit for bit (default 1)")
@@ -62,7 +65,8 @@ def _existing_runs(out: Path, scenario_dict: dict) -> dict:
     output not written by this version, or a folder edited by hand), is refused with a one-line
     error, so that no stale file ends up beside a new summary.
     """
-    files = sorted(p.name for p in out.glob("*_run*.*") if re.fullmatch(r"(peaks|windows|series)_run\d+\.(npz|nc)", p.name))
+    pattern = re.compile(r"(peaks|windows|series)_run\d+\.(npz|nc)")
+    files = sorted(p.name for p in out.glob("*_run*.*") if pattern.fullmatch(p.name))
     sfile = out / SUMMARY
     if not sfile.exists():
         if files:

@@ -39,7 +39,6 @@ from __future__ import annotations
 
 import math
 import os
-import platform
 import time as _time
 from dataclasses import dataclass
 
@@ -113,10 +112,8 @@ class RunResult:
 
 
 def _versions():
-    import scipy
-    from .. import __version__
-    return {"visor_mj": __version__, "mujoco": mujoco.__version__, "numpy": np.__version__,
-            "scipy": scipy.__version__, "python": platform.python_version()}
+    from ..provenance import versions
+    return versions()
 
 
 class _Peaks:

@@ -137,7 +137,7 @@ def _valued(table, key, where):
     return require_finite(f"{where}.{key}", v["value"]), str(v["source"])
 
 
-def load_attachments(path=None, geom: "VisorGeometry | None" = None) -> VisorAttachments:
+def load_attachments(path=None, geom: VisorGeometry | None = None) -> VisorAttachments:
     """Read the hinge, lock and mass data file (default ``models/estonia/visor_attachments.toml``).
 
     Each number is ``{ value = ..., source = "..." }`` (sources starting with "estimate" are

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..constants import RHO_BALTIC
+from ..constants import LPP, RHO_BALTIC, X_VISOR
 from ..errors import VisorInputError, require_finite, require_positive
 
 __all__ = ["RHO_SEA", "FP_X", "VISOR_CENTRE_X", "VisorGeometry"]
@@ -30,10 +30,10 @@ __all__ = ["RHO_SEA", "FP_X", "VISOR_CENTRE_X", "VisorGeometry"]
 #: Water density used for all visor tables, kg/m3: the Baltic value of VALC106 §2.3
 #: (1.01 t/m3), the same as in models/estonia/estonia.toml and in the load model.
 RHO_SEA = RHO_BALTIC
-#: MV Estonia forward perpendicular, m from AP (Lpp = 137.4 m).
-FP_X = 137.4
+#: MV Estonia forward perpendicular, m from AP (x = Lpp, :data:`visor_mj.constants.LPP`).
+FP_X = LPP
 #: Visor reference point: 3.44 m forward of the FP (VALC106 §3.3), m from AP.
-VISOR_CENTRE_X = FP_X + 3.44
+VISOR_CENTRE_X = X_VISOR
 
 
 @dataclass(frozen=True)

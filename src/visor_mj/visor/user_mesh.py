@@ -16,7 +16,7 @@ from .geometry import VisorGeometry
 __all__ = ["validate_user_mesh", "check_mesh_placement"]
 
 
-def validate_user_mesh(path, geom: "VisorGeometry | None" = None):
+def validate_user_mesh(path, geom: VisorGeometry | None = None):
     """Load a user visor mesh (STL/OBJ/PLY, metres, hull frame) and check it.
 
     Returns the trimesh.Trimesh. Raises :class:`VisorInputError` with one line naming the defect:
@@ -46,7 +46,8 @@ def validate_user_mesh(path, geom: "VisorGeometry | None" = None):
         raise VisorInputError(f"mesh: {p.name} is {ext:.3g} units across: implausible units; give metres")
     if not mesh.is_watertight:
         n_open = int(len(trimesh.grouping.group_rows(mesh.edges_sorted, require_count=1)))
-        raise VisorInputError(f"mesh: {p.name} is not watertight ({n_open} open edges); close it with its back bulkhead")
+        raise VisorInputError(
+            f"mesh: {p.name} is not watertight ({n_open} open edges); close it with its back bulkhead")
     if not mesh.is_winding_consistent:
         raise VisorInputError(f"mesh: {p.name} has inconsistent face winding (mixed normals)")
     if mesh.volume < 0:
@@ -57,7 +58,7 @@ def validate_user_mesh(path, geom: "VisorGeometry | None" = None):
     return mesh
 
 
-def check_mesh_placement(mesh, geom: "VisorGeometry | None" = None, name: str = "mesh") -> None:
+def check_mesh_placement(mesh, geom: VisorGeometry | None = None, name: str = "mesh") -> None:
     """Refuse a visor mesh that is not where the visor is, in the hull frame.
 
     The mesh's bounding box must overlap the visor's box (from ``x_bulkhead`` to the stem,
