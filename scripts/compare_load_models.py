@@ -33,6 +33,7 @@ CASES = {
 #: (label, [visor] keys) of each model compared
 MODELS = [
     ("valc106", {}),
+    ("bow, valc106 hinges", {"load_model": "bow", "attachments": "valc106"}),
     ("bow, calm-water flow", {"load_model": "bow", "orbital_flow": False}),
     ("bow", {"load_model": "bow"}),
     ("bow + impact on entry", {"load_model": "bow", "impact": "entry"}),
@@ -143,6 +144,19 @@ def main(argv=None):
               f"{min(t['rel_motion_m']):.2f} .. {max(t['rel_motion_m']):.2f} | "
               f"{min(t['draught_m']):.2f} .. {max(t['draught_m']):.2f} | {big['fz_kN']:,.0f} | "
               f"{big['rise_fz_s']:.2f} | {big['rise_impact_s']:.2f} | {big['fx_over_fz']:.2f} |")
+    print("\n## Why F_x/F_z: the direction of the wetted visor surface\n")
+    print("The pressure forces act along the area-weighted inward normal of the wetted panels, "
+          "∫(−n)dS (the Froude-Krylov integral of PressureTable):\n")
+    print("| water level d [m] | ∫(−n_x)dS [m²] | ∫(−n_z)dS [m²] | ratio x/z |")
+    print("|---|---|---|---|")
+    from visor_mj.loads import PressureTable
+    from visor_mj.visor import load_tables, visor_mesh
+
+    t = load_tables()
+    pt = PressureTable.from_mesh(visor_mesh(), t.z_low, t.z_top)
+    for d in (9.0, 10.0, 11.0, 12.0, 13.0, 14.0):
+        f = pt.at(np.array([d]))["fk_force"][0]
+        print(f"| {d:g} | {f[0]:.1f} | {f[2]:.1f} | {f[0] / f[2]:.2f} |")
     if args.hinge:
         print("\n## Hinge position (bow model, base case and bow seas): levels at P = 1e-4\n")
         print("| case | hinge moved | opening moment [kNm] | Atlantic lock [kN] | side lock [kN] | seat [kN] |")

@@ -324,3 +324,22 @@ def test_parallel_runs_show_one_progress_bar_of_finished_runs(capfd):
     assert [r for r, _ in out] == [0, 1]
     err = capfd.readouterr().err
     assert "runs (2 threads)" in err and "0/2" in err   # tqdm throttles the later updates
+
+
+def test_the_seat_is_tabulated_after_every_earlier_column():
+    """Issue 18: the seat joins the tables that list the lock forces; the columns that existed
+    before it keep their places in table_5_1.csv (the seat's come last)."""
+    from visor_mj.campaign import summarize_case
+    from visor_mj.campaign.io import table_5_1_rows
+
+    rng = np.random.default_rng(3)
+    names = ("fz_kN", "opening_moment_kNm", "hinge_fz_kN", "lock_atlantic_kN", "seat_kN")
+    peaks = [{c: rng.gamma(2.0, 100.0, 4000) for c in names} for _ in range(2)]
+    spec = {"name": "x", "heading_deg": 180.0, "bow_wave_m": 1.0, "speed_kn": 15.0, "hs_m": 4.0, "t0_s": 8.0}
+    row = summarize_case(spec, peaks, [3600.0, 3600.0], n_boot=20)
+    row["case"] = "x"
+    head, body = table_5_1_rows([row])
+    i = head.index("fz_p1e-4_weibull_kN")
+    assert head[i + 1:] == ["seat_p1e-3_kN", "seat_p1e-3_lo_kN", "seat_p1e-3_hi_kN",
+                            "seat_p1e-4_kN", "seat_p1e-4_lo_kN", "seat_p1e-4_hi_kN"]
+    assert body[0][head.index("seat_p1e-4_kN")] == row["channels"]["seat_kN"]["p1e-4"]

@@ -24,7 +24,7 @@ import numpy as np
 
 from ..fileio import atomic_write_bytes, atomic_write_text
 from .cases import CaseSpec
-from .summary import PROBS, pkey, split_unit
+from .summary import PROBS, TRAILING_CHANNELS, pkey, split_unit
 
 __all__ = ["case_dir", "jsonable", "write_json", "save_run", "load_run", "load_case_runs", "save_windows",
            "load_case_windows", "window_arrays", "levels_config", "save_levels", "load_case_levels",
@@ -223,24 +223,35 @@ def _channels_of(rows: list[dict]) -> list[str]:
 def table_5_1_rows(rows: list[dict]) -> tuple[list[str], list[list]]:
     """Header and rows of the Table 5.1-format CSV (levels with 90 % bands for every channel)."""
     chans = _channels_of(rows)
-    head = ["case", "heading_deg", "bow_wave_m", "speed_kn", "hs_m", "t0_s", "encounters"]
-    for c in chans:
-        base, unit = split_unit(c)
-        for p in PROBS:
-            k = pkey(p)[1:]
-            head += [f"{base}_p{k}_{unit}", f"{base}_p{k}_lo_{unit}", f"{base}_p{k}_hi_{unit}"]
-    head += ["fz_p1e-3_empirical_kN", "fz_p1e-3_weibull_kN", "fz_p1e-4_weibull_kN"]
-    body = []
-    for r in rows:
-        line = [r["case"], r["heading_deg"], r["bow_wave_m"], r["speed_kn"], r["hs_m"], r["t0_s"],
-                r["encounters"]]
-        for c in chans:
+    lead = [c for c in chans if c not in TRAILING_CHANNELS]
+    trail = [c for c in chans if c in TRAILING_CHANNELS]
+
+    def heads(cs):
+        h = []
+        for c in cs:
+            base, unit = split_unit(c)
+            for p in PROBS:
+                k = pkey(p)[1:]
+                h += [f"{base}_p{k}_{unit}", f"{base}_p{k}_lo_{unit}", f"{base}_p{k}_hi_{unit}"]
+        return h
+
+    def cells(r, cs):
+        line = []
+        for c in cs:
             d = r["channels"].get(c)
             for p in PROBS:
                 k = pkey(p)
                 line += ([d[k], *d[k + "_band"]] if d else [None] * 3)
+        return line
+
+    head = ["case", "heading_deg", "bow_wave_m", "speed_kn", "hs_m", "t0_s", "encounters"] + heads(lead)
+    head += ["fz_p1e-3_empirical_kN", "fz_p1e-3_weibull_kN", "fz_p1e-4_weibull_kN"] + heads(trail)
+    body = []
+    for r in rows:
+        line = [r["case"], r["heading_deg"], r["bow_wave_m"], r["speed_kn"], r["hs_m"], r["t0_s"],
+                r["encounters"]] + cells(r, lead)
         fz = r["channels"]["fz_kN"]
-        line += [fz.get("p1e-3_empirical"), fz.get("p1e-3_weibull"), fz.get("p1e-4_weibull")]
+        line += [fz.get("p1e-3_empirical"), fz.get("p1e-3_weibull"), fz.get("p1e-4_weibull")] + cells(r, trail)
         body.append(line)
     return head, body
 

@@ -33,11 +33,21 @@ FORMAT_VERSION = 1
 # --------------------------------------------------------------------------------------------
 # Simulation interface (visor_mj.scenario + visor_mj.sim)
 # --------------------------------------------------------------------------------------------
-def _load_scenario(spec: CaseSpec, hours: float, runs: int):
-    """The scenario of a case with ``[run] hours/runs`` replaced (the default ``loader``)."""
+def _case_scenario(spec: CaseSpec, physics: dict | None = None):
+    """The scenario of a case file, with the ``physics`` choices of the command line (``preset``,
+    ``load_model``; None or absent: the file's)."""
     from ..scenario import load_scenario
 
-    sc = load_scenario(spec.path)
+    physics = physics or {}
+    sc = load_scenario(spec.path, preset=physics.get("preset"))
+    if physics.get("load_model") is not None:
+        sc = sc.with_(visor={"load_model": physics["load_model"]})
+    return sc
+
+
+def _load_scenario(spec: CaseSpec, hours: float, runs: int, physics: dict | None = None):
+    """The scenario of a case with ``[run] hours/runs`` replaced (the default ``loader``)."""
+    sc = _case_scenario(spec, physics)
     if runs > len(sc.sea.seeds):
         raise VisorInputError(f"--runs {runs}: the case has only {len(sc.sea.seeds)} base seeds")
     return sc.with_(run={"hours": float(hours), "runs": int(runs)})
@@ -162,11 +172,17 @@ def _visor_volume_fn():
         return None
 
 
-def _run_config(spec: CaseSpec, hours: float) -> dict:
+def _run_config(spec: CaseSpec, hours: float, physics: dict | None = None) -> dict:
+    """What a stored run was made with (resume only reuses a run with the same config). The physics
+    choices enter only when given, so that the valc106 outputs keep their config."""
     from .. import __version__
 
-    return {"format": FORMAT_VERSION, "case_sha256": spec.sha256(), "hours_per_run": hours,
-            "package": __version__}
+    config = {"format": FORMAT_VERSION, "case_sha256": spec.sha256(), "hours_per_run": hours,
+              "package": __version__}
+    physics = {k: v for k, v in (physics or {}).items() if v is not None}
+    if physics:
+        config["physics"] = physics
+    return config
 
 
 def _finished_summary(sfile: Path, config: dict, runs: int) -> dict | None:
@@ -180,16 +196,15 @@ def _finished_summary(sfile: Path, config: dict, runs: int) -> dict | None:
     return s if s.get("config") == config and s.get("runs") == runs else None
 
 
-def _ensure_levels(spec: CaseSpec, cdir: Path, config: dict, hours: float, sim, log) -> None:
+def _ensure_levels(spec: CaseSpec, cdir: Path, config: dict, hours: float, sim, log,
+                   physics: dict | None = None) -> None:
     """Level distribution of all samples ("one value taken at each time step", VALC106 §4) of
     F_Z, the opening moment and η from the first ``hours`` of run 0 (full series of three
     channels; the per-encounter statistics use the whole runs). Saved as ``levels.npz``."""
     f = cdir / "levels.npz"
     if levels_config(f) == config:
         return
-    from ..scenario import load_scenario
-
-    sc = load_scenario(spec.path).with_(
+    sc = _case_scenario(spec, physics).with_(
         run={"hours": float(hours), "runs": 1},
         output={"channels": list(LEVEL_CHANNELS_ALL), "full_series": True, "windows_per_run": 0})
     res = sim(sc, run=0, progress=False)
@@ -201,8 +216,10 @@ def _ensure_levels(spec: CaseSpec, cdir: Path, config: dict, hours: float, sim, 
 def run_case(spec: CaseSpec, out: Path, hours: float | None = None, runs: int | None = None,
              progress: bool = True, simulate: Callable | None = None, n_boot: int = N_BOOT,
              log=None, loader: Callable | None = None, levels_hours: float = 1.0,
-             workers: int = 1) -> dict:
+             workers: int = 1, physics: dict | None = None) -> dict:
     """Run (or resume) one case: ``runs`` runs of ``hours`` each; returns its summary row.
+
+    ``physics``: ``{"preset": ..., "load_model": ...}`` from the command line (None: the case files').
 
     A finished run (``run<r>.npz`` with a matching config) is loaded instead of rerun; a
     finished case (``summary.json`` with a matching config and run count) is loaded whole.
@@ -216,13 +233,14 @@ def run_case(spec: CaseSpec, out: Path, hours: float | None = None, runs: int | 
     log = log or (lambda msg: print(msg, file=sys.stderr))
     cdir = case_dir(out, spec)
     cdir.mkdir(parents=True, exist_ok=True)
-    config = _run_config(spec, hours)
+    config = _run_config(spec, hours, physics)
     sfile = cdir / "summary.json"
     done = _finished_summary(sfile, config, runs)
     if done is not None:
         log(f"{spec.name}: finished earlier, loaded from {sfile}")
         if levels_hours and loader is None and not (cdir / "levels.npz").exists():
-            _ensure_levels(spec, cdir, config, min(levels_hours, hours), simulate or _default_simulate(), log)
+            _ensure_levels(spec, cdir, config, min(levels_hours, hours), simulate or _default_simulate(), log,
+                           physics)
         return done
     sim = simulate or _default_simulate()
     loaded: dict[int, dict] = {}
@@ -236,7 +254,7 @@ def run_case(spec: CaseSpec, out: Path, hours: float | None = None, runs: int | 
         else:
             todo.append(r)
     if todo:
-        scenario = (loader or _load_scenario)(spec, hours, runs)
+        scenario = loader(spec, hours, runs) if loader else _load_scenario(spec, hours, runs, physics)
         if simulate is None:
             results = simulate_runs(scenario, todo, workers=workers, progress=progress)
         else:
@@ -246,7 +264,7 @@ def run_case(spec: CaseSpec, out: Path, hours: float | None = None, runs: int | 
             loaded[r] = save_run(cdir / f"run{r}.npz", res, config)
     records = [loaded[r] for r in range(runs)]
     if levels_hours and loader is None:
-        _ensure_levels(spec, cdir, config, min(levels_hours, hours), sim, log)
+        _ensure_levels(spec, cdir, config, min(levels_hours, hours), sim, log, physics)
     row = summarize_case(spec, [d["peaks"] for d in records], [d["duration_s"] for d in records],
                          n_boot=n_boot, volume_fn=_visor_volume_fn())
     row["config"] = config
@@ -262,10 +280,11 @@ def run_campaign(cases: Sequence[CaseSpec], out, hours: float | None = None,
                  runs: int | None = None, json_path=None, progress: bool = True,
                  simulate: Callable | None = None, figures: bool = True,
                  n_boot: int = N_BOOT, log=None, loader: Callable | None = None,
-                 workers: int = 1) -> dict:
+                 workers: int = 1, physics: dict | None = None) -> dict:
     """Run (or resume) the cases, then write the tables, figures and the JSON summary.
 
-    ``workers``: worker processes per case for its runs (:func:`simulate_runs`)."""
+    ``workers``: worker processes per case for its runs (:func:`simulate_runs`); ``physics``:
+    ``{"preset", "load_model"}`` of the command line for every case (:func:`run_case`)."""
     from tqdm import tqdm
 
     t_start = time.perf_counter()
@@ -277,7 +296,7 @@ def run_campaign(cases: Sequence[CaseSpec], out, hours: float | None = None,
     for spec in bar:
         bar.set_postfix_str(spec.name)
         rows.append(run_case(spec, out, hours, runs, progress=progress, simulate=simulate,
-                             n_boot=n_boot, log=log, loader=loader, workers=workers))
+                             n_boot=n_boot, log=log, loader=loader, workers=workers, physics=physics))
     write_tables(rows, out)
     if figures:
         write_figures(cases, rows, out)

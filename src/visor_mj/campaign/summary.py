@@ -25,6 +25,9 @@ __all__ = ["PROBS", "LEVEL_CHANNELS", "LEVEL_CHANNELS_ALL", "N_BOOT", "JSON_KEYS
 PROBS = (1e-3, 1e-4)
 #: Channels with levels in the Table 5.1-format table (lock channels are added as found).
 LEVEL_CHANNELS = ("fz_kN", "opening_moment_kNm", "hinge_fz_kN")
+#: Channels tabulated after the locks, and in table_5_1.csv after every earlier column (so that the
+#: columns of the tables before the seat channel existed keep their places): the seat (issue 18).
+TRAILING_CHANNELS = ("seat_kN",)
 #: Channels whose level distribution (all samples, VALC106 §4) is kept for the App. 2 figures.
 LEVEL_CHANNELS_ALL = ("fz_kN", "opening_moment_kNm", "eta_m")
 #: Bootstrap replicas of the 90 % bands.
@@ -44,6 +47,7 @@ def split_unit(channel: str) -> tuple[str, str]:
 def _level_channels(peak_channels: Iterable[str]) -> list[str]:
     chans = [c for c in LEVEL_CHANNELS if c in peak_channels]
     chans += sorted(c for c in peak_channels if c.startswith("lock_") and c.endswith("_kN"))
+    chans += [c for c in TRAILING_CHANNELS if c in peak_channels]
     return chans
 
 

@@ -5,6 +5,7 @@ import sys
 from pathlib import Path
 
 from .helpfmt import RawDescriptionDefaultsHelpFormatter
+from .physics import add_physics_options
 
 DESCRIPTION = """\
 Run the VALC106 campaign: the 11 cases of Table 4.1 (models/estonia/cases/*.toml), each six runs
@@ -38,6 +39,7 @@ def register(subparsers) -> None:
     p.add_argument("--workers", type=int, default=1, metavar="N",
                    help="worker processes per case for its runs, forked from one prepared simulator "
                         "(threads on other systems than Linux); same results bit for bit")
+    add_physics_options(p)
     p.set_defaults(func=main)
 
 
@@ -58,7 +60,8 @@ def main(args) -> int:
         raise VisorInputError(f"--runs must be >= 1, got {args.runs}")
     doc = campaign.run_campaign(cases, args.out, hours=args.hours_per_run, runs=args.runs,
                                 json_path=args.json, progress=not args.quiet,
-                                figures=not args.no_figures, workers=args.workers)
+                                figures=not args.no_figures, workers=args.workers,
+                                physics={"preset": args.preset, "load_model": args.load_model})
     print(f"{'case':28s} {'F_Z 1e-3 [kN]':>22s} {'F_Z 1e-4 [kN]':>22s} {'enc/24h':>8s}")
     for r in doc["cases"]:
         b3, b4 = r["fz_p1e-3_band_kN"], r["fz_p1e-4_band_kN"]
