@@ -81,3 +81,123 @@ def annotate(ds):
         ds[name].attrs.update(attrs_of(name))
     ds.attrs.setdefault("Conventions", CONVENTIONS)
     return ds
+
+
+# --------------------------------------------------------------------------------------------
+# Sweeps and operability (visor_mj.sweep, visor_mj.operability)
+# --------------------------------------------------------------------------------------------
+#: variables and coordinates of the sweep and operability Datasets -> (units, long_name); units
+#: None: a string variable (CF gives strings no units)
+SWEEP_ATTRS: dict[str, tuple[str | None, str]] = {
+    "member": ("1", "ensemble member: one independent set of base seeds (0 = the scenario's own seeds)"),
+    "probability": ("1", "exceedance probability per wave encounter"),
+    "lock": (None, "lock name"),
+    "run": ("1", "run of the cell (0-based)"),
+    "quantile": ("1", "quantile over the ensemble members"),
+    "scenario": (None, "the cell's complete scenario as JSON (visor_mj.scenario schema)"),
+    "cell_key": (None, "the cell's key: the name of its result file in the cells/ folder"),
+    "encounters": ("1", "wave encounters (zero up-crossings of the wave at the visor) of all the cell's runs"),
+    "simulated_s": ("s", "simulated time of all the cell's runs"),
+    "encounters_per_24h": ("day-1", "wave encounters per 24 h (VALC106 Table 4.2)"),
+    "lock_capacity_kN": ("kN", "lock capacity (visor.lock_capacity_kN)"),
+    "lock_utilisation": ("1", "lock force exceeded with the encounter probability of the probability "
+                              "coordinate (log-linear tail fit) divided by the lock's capacity"),
+    "lock_exceedance_per_hour": ("1", "probability per hour that the lock force exceeds the capacity: "
+                                      "1 - (1 - p)**(encounters per hour), p per encounter from the fitted "
+                                      "exceedance curve (log-linear tail above its threshold, empirical below)"),
+    "lock_exceedance_per_hour_empirical": ("1", "probability per hour that the lock force exceeds the capacity, "
+                                                "p per encounter the fraction of the simulated encounters "
+                                                "that exceed it (0 when none does)"),
+    "any_lock_exceedance_per_hour": ("1", "probability per hour that any lock exceeds its capacity: tail fit "
+                                          "of the per-encounter maxima of max over locks of force/capacity"),
+    "any_lock_exceedance_per_hour_empirical": ("1", "probability per hour that any lock exceeds its capacity, "
+                                                    "from the fraction of the simulated encounters where one does"),
+    "runs_with_lock_failure": ("1", "runs of the cell in which a lock failed (visor.lock_failure = true)"),
+    "seed": ("1", "base seed of the run's wave components (-1: no such run in this cell)"),
+    "run_length_s": ("s", "simulated length of the run (shorter than run.hours when all locks failed)"),
+    "first_lock_failure_s": ("s", "time of the first lock failure in the run (NaN: no lock failed)"),
+    # operability
+    "atlantic_lock_utilisation": ("1", "Atlantic-lock force at P = 1e-4 per encounter divided by its capacity "
+                                       "(median over the members)"),
+    "any_lock_failure_per_hour": ("1", "probability per hour that any lock exceeds its capacity "
+                                       "(median over the members)"),
+    "failure_run": ("1", "failure run (0-based), one seed each"),
+    "failure_time_s": ("s", "time to the first lock failure, or the run length where no lock failed (censored)"),
+    "failure_seed": ("1", "seed of the failure run's wave components"),
+    "failure_observed": ("1", "1: a lock failed at failure_time_s; 0: censored at the run's length"),
+    "km_time_s": ("s", "time of the Kaplan-Meier estimate's steps (0 and each observed failure time)"),
+    "km_failure_probability": ("1", "Kaplan-Meier estimate of the probability that a lock has failed by km_time_s"),
+}
+
+#: scenario keys that a sweep axis can vary -> (units, long_name); others: units from the name's
+#: suffix (see :func:`scenario_key_attrs`)
+SCENARIO_KEY_ATTRS: dict[str, tuple[str | None, str]] = {
+    "sea.hs": ("m", "significant wave height Hs"),
+    "sea.t0": ("s", "modal (peak) period T0 of the wave spectrum"),
+    "sea.components": ("1", "number of random wave components"),
+    "sea.omega_max": ("rad s-1", "upper cut-off frequency of the wave components"),
+    "sea.gamma": ("1", "JONSWAP peak enhancement factor"),
+    "sea.spectrum": (None, "wave spectrum"),
+    "ship.speed_kn": ("knot", "ship speed"),
+    "ship.heading_deg": ("degree", "wave heading relative to the ship (180 head seas, 90 beam seas)"),
+    "ship.bow_wave_m": ("m", "nominal bow wave height at the visor"),
+    "ship.trim_correction_m": ("m", "trim correction added to the bow wave"),
+    "ship.strip_formulation": (None, "strip-theory formulation of the ship motions"),
+    "ship.sections": (None, "strip-theory sections"),
+    "ship.unified": ("1", "unified theory (1) or strip theory (0)"),
+    "run.hours": ("h", "simulated hours per run"),
+    "run.runs": ("1", "runs per cell"),
+    "run.dt": ("s", "time step"),
+    "run.method": (None, "simulation path"),
+    "visor.steady_force_scale": ("1", "multiplier on the steady-flow force F_st"),
+    "visor.horizontal_model": (None, "horizontal visor load model"),
+    "visor.load_model": (None, "visor load model"),
+    "visor.lock_failure": ("1", "locks fail at their capacity (1) or never (0)"),
+    "visor.hinge_capacity_kN": ("kN", "hinge capacity"),
+}
+
+_SUFFIX_UNITS = {"kn": "knot", "deg": "degree", "m": "m", "s": "s", "kN": "kN", "kNm": "kN m", "h": "h",
+                 "MN_per_m": "MN m-1"}
+
+
+def sweep_attrs_of(name: str) -> dict[str, str]:
+    """``{"units": ..., "long_name": ...}`` of a sweep/operability variable (KeyError if unknown).
+
+    A level variable is named after its channel (``fz_kN``, ``lock_atlantic_kN``, ...): the
+    channel's units, and a long_name that says it is a level; ``<channel>_spread`` is its 5-95 %
+    ensemble spread. String variables have no units."""
+    if name in SWEEP_ATTRS:
+        units, long_name = SWEEP_ATTRS[name]
+    elif name.endswith("_spread") and name[: -len("_spread")] in CHANNEL_ATTRS:
+        units, ln = CHANNEL_ATTRS[name[: -len("_spread")]]
+        long_name = f"quantiles over the ensemble members of the level exceeded with the probability per encounter: {ln}"
+    elif name in CHANNEL_ATTRS:
+        units, ln = CHANNEL_ATTRS[name]
+        long_name = (f"level exceeded with the probability per encounter of the probability coordinate "
+                     f"(log-linear tail fit of the pooled per-encounter maxima): {ln}")
+    else:
+        raise KeyError(name)
+    return {"long_name": long_name} if units is None else {"units": units, "long_name": long_name}
+
+
+def scenario_key_attrs(key: str) -> dict[str, str]:
+    """Attributes of a sweep axis named by its scenario key (``"sea.hs"``, ``"visor.lock_capacity_kN.atlantic"``)."""
+    if key in SCENARIO_KEY_ATTRS:
+        units, long_name = SCENARIO_KEY_ATTRS[key]
+    else:
+        parts = key.split(".")
+        units = None
+        if parts[:2] == ["visor", "lock_capacity_kN"]:
+            units = "kN"
+        elif parts[:2] == ["visor", "lock_stiffness_MN_per_m"]:
+            units = "MN m-1"
+        else:
+            for suffix, u in _SUFFIX_UNITS.items():
+                if parts[-1].endswith("_" + suffix):
+                    units = u
+                    break
+        long_name = f"scenario key {key}"
+    out = {"long_name": long_name, "scenario_key": key}
+    if units is not None:
+        out["units"] = units
+    return out

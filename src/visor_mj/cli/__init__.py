@@ -22,6 +22,8 @@ COMMANDS = [
     "run",
     "reproduce",
     "sspa",
+    "sweep",
+    "operability",
     "video",
     "demo",
 ]
