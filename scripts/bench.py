@@ -9,6 +9,10 @@ the same outputs (every channel, per-encounter peaks):
 * fast    : vectorised loads + closed-form rigid-body reactions
 * naive   : a per-step Python loop (scalar wave sums, scalar loads, ``mj_step``, sensors)
 
+Then a sweep of 8 cells (``visor_mj.sweep``, 4 Hs x 2 speeds, 6 x 1 h runs per cell) in this
+process, on a 1-worker and on a 2-worker Dask LocalCluster (127.0.0.1, warmed up first), side by
+side, with the check that all give the same Dataset (issue 13 target: 2 workers >= 1.7x one).
+
 Then the wall time of one 36 h base case (6 × 6 h at dt = 0.01 s, fast path), and the change of
 the 1e-4 F_Z level (log-linear tail fit over the 36 h) when dt is halved, when the components go
 from 20 to 40, when the steady-force coefficient changes by ±30 %, and when the ship motions use
@@ -17,6 +21,7 @@ near the 1e-3 level.
 
     OMP_NUM_THREADS=1 python scripts/bench.py            # full (several minutes)
     OMP_NUM_THREADS=1 python scripts/bench.py --quick    # timings only
+    OMP_NUM_THREADS=1 python scripts/bench.py --sweep    # the sweep engines only
 """
 from __future__ import annotations
 
@@ -99,11 +104,63 @@ def case_levels(sim, runs=6, hours=6.0, n=None):
     return wall, lv, peaks
 
 
+def _warm_worker():
+    """One short run in a fresh worker: imports, hull offsets, the lazy set-up (not timed)."""
+    from visor_mj.sim import simulate
+
+    simulate(default_scenario().with_(run={"hours": 0.02, "runs": 1}), progress=False)
+    return True
+
+
+def sweep_engines(hours: float = 1.0, runs: int = 6):
+    """The 8-cell sweep in this process, on 1 and on 2 LocalCluster workers: a table of wall times."""
+    import tempfile
+
+    from dask.distributed import Client
+
+    from visor_mj.sweep import _local_cluster, make_sweep, run_sweep
+
+    sw = make_sweep(axes={"sea.hs": [3.0, 4.0, 5.0, 5.5], "ship.speed_kn": [10.0, 15.0]},
+                    settings={"run.hours": hours, "run.runs": runs, "visor.lock_failure": False}, name="bench")
+    rows, sets = [], []
+    _warm_worker()
+    with tempfile.TemporaryDirectory() as tmp:
+        t, r = timed(run_sweep, sw, f"{tmp}/inproc", workers=1, progress=False, filename=None)
+        rows.append(("in this process (--workers 1, no Dask)", t))
+        sets.append(r.dataset)
+        for n in (1, 2):
+            t0 = time.perf_counter()
+            cluster = _local_cluster(n)
+            client = Client(cluster)
+            client.run(_warm_worker)
+            t_start = time.perf_counter() - t0
+            try:
+                t, r = timed(run_sweep, sw, f"{tmp}/dask{n}", client=client, progress=False, filename=None)
+            finally:
+                client.close()
+                cluster.close()
+            rows.append((f"LocalCluster, {n} worker{'s' if n > 1 else ''} (start + warm-up {t_start:.1f} s, not counted)",
+                         t))
+            sets.append(r.dataset)
+    same = all(sets[0].identical(d) for d in sets[1:])
+    print(f"\nSweep of {len(sw.cells())} cells ({runs} x {hours:g} h fast-path runs each), wall time of run_sweep:")
+    print("\n| engine | wall s | speed-up vs 1 worker |\n|---|---:|---:|")
+    base = rows[1][1]
+    for name, t in rows:
+        print(f"| {name} | {t:.1f} | {base / t:.2f}x |")
+    print(f"Datasets identical on all three engines: {same}")
+    return rows, same
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="timings only (no 36 h level studies)")
+    ap.add_argument("--sweep", action="store_true", help="only the sweep engines (in-process, 1 and 2 Dask workers)")
     ap.add_argument("--hours", type=float, default=6.0, help="hours per run for the level studies")
     args = ap.parse_args()
+    if args.sweep:
+        sweep_engines()
+        return
     sc = default_scenario()
     sim = Simulator(sc)
     comps = sim.components(0)
@@ -148,6 +205,7 @@ def main():
     _ = [r for _, r in simulate_runs(sc, range(6), workers=2, progress=False, simulator=sim2)]
     print(f"36 h base case from a new Simulator (set-up {t_build:.1f} s + 6 runs on 2 processes): "
           f"wall {time.perf_counter() - t0:.1f} s")
+    sweep_engines()
     if args.quick:
         return
     h = args.hours

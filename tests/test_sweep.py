@@ -321,6 +321,25 @@ def test_the_cli_resumes_and_lists(tiny, capsys, tmp_path):
         {0o666 & ~_umask()}                                       # cell files honour the umask
 
 
+def test_dask_workers_with_the_nanny_malloc_setting_are_flagged(cluster):
+    # the plain LocalCluster recipe keeps Dask's MALLOC_TRIM_THRESHOLD_ (2.5x slower, same results)
+    with pytest.warns(UserWarning, match="MALLOC_TRIM_THRESHOLD_"):
+        S.check_workers(cluster)
+
+
+def test_the_cli_local_cluster_runs_without_the_slow_malloc_setting(tmp_path, capsys, monkeypatch):
+    # a nanny sets the variable in the process that starts it (the cluster fixture did, here)
+    monkeypatch.delenv("MALLOC_TRIM_THRESHOLD_", raising=False)
+    p = tmp_path / "two.toml"
+    p.write_text('ensemble = 2\n[set]\n"run.hours" = 0.02\n"run.runs" = 1\n')
+    assert main(["sweep", str(p), "--out", str(tmp_path / "o"), "--workers", "2", "--no-progress"]) == 0
+    err = capsys.readouterr().err
+    assert "MALLOC" not in err and "warning" not in err, err
+    ds = _open(tmp_path / "o" / "sweep.nc")
+    assert dict(ds["fz_kN"].sizes) == {"member": 2, "probability": 2}
+    assert list(ds["seed"].values[:, 0]) == [11, S.member_seeds((11,), 1)[0]]
+
+
 def _umask():
     from visor_mj.fileio import current_umask
 

@@ -611,14 +611,49 @@ def write_cell(folder: Path, rec: dict) -> dict:
 # --------------------------------------------------------------------------------------------
 # Engines
 # --------------------------------------------------------------------------------------------
+#: Dask's nanny starts every worker process with ``MALLOC_TRIM_THRESHOLD_=65536``
+#: (``distributed.nanny.pre-spawn-environ``). Setting it switches off glibc's dynamic mmap
+#: threshold, so each of the fast path's many temporary arrays of more than 128 kB is mapped and
+#: unmapped anew: the simulation runs about 2.5x slower (measured, docs/developer/benchmarks.md).
+#: The local cluster leaves it unset; for remote workers, see docs/user/sweeps.md.
+MALLOC_TRIM_KEY = "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_"
+
+
 def _local_cluster(n: int):
-    """A LocalCluster of ``n`` single-threaded worker processes, on the loopback interface only."""
+    """A LocalCluster of ``n`` single-threaded worker processes, on the loopback interface only
+    (no dashboard), whose workers keep glibc's default malloc tuning (:data:`MALLOC_TRIM_KEY`)."""
     import logging
 
+    import dask
     from dask.distributed import LocalCluster
 
-    return LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                        dashboard_address=None, silence_logs=logging.ERROR)
+    with dask.config.set({MALLOC_TRIM_KEY: None}):
+        # dashboard_address=None leaves the dashboard off, but the scheduler still serves its HTTP
+        # routes (health, metrics) on port 8787 of 127.0.0.1, or on another with a warning when
+        # 8787 is taken: a free loopback port instead
+        return LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                            dashboard_address=None, silence_logs=logging.ERROR,
+                            scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"})
+
+
+def _malloc_trim_env():
+    return os.environ.get("MALLOC_TRIM_THRESHOLD_")
+
+
+def check_workers(client) -> None:
+    """Warn when the cluster's workers run with Dask's ``MALLOC_TRIM_THRESHOLD_`` (slow, see
+    :data:`MALLOC_TRIM_KEY`); the results are the same either way."""
+    import warnings
+
+    try:
+        envs = client.run(_malloc_trim_env)
+    except Exception:                    # pragma: no cover - a worker without visor_mj, say
+        return
+    slow = sorted(w for w, v in envs.items() if v is not None)
+    if slow:
+        warnings.warn(f"{len(slow)} of {len(envs)} Dask worker(s) run with MALLOC_TRIM_THRESHOLD_ set, which slows "
+                      "the simulation about 2.5x; start them with the Dask setting "
+                      "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_ = null (docs/user/sweeps.md)")
 
 
 def connect(scheduler: str, timeout: float = 20.0):
@@ -643,7 +678,16 @@ def _on_client(client, tasks):
     futures = [client.submit(run_cell, t, pure=False, priority=-i) for i, t in enumerate(tasks)]
     try:
         for fut in as_completed(futures):
-            rec = fut.result()
+            try:
+                rec = fut.result()
+            except (ImportError, RuntimeError) as exc:
+                text = " ".join(str(exc).split())
+                text = text if len(text) <= 160 else text[:157] + "..."
+                if isinstance(exc, ImportError) or "deserializ" in text:
+                    raise VisorInputError(f"the Dask cluster cannot run visor_mj.sweep.run_cell ({type(exc).__name__}: "
+                                          f"{text}): install the same visor-mj on the scheduler and every "
+                                          "worker") from None
+                raise
             fut.release()
             yield rec
     finally:
@@ -840,11 +884,13 @@ class Engine:
         """The Dask client for ``n_tasks`` tasks, or None to run them in this process."""
         if self._client is None and self.scheduler is not None:
             self._client = self._own_client = connect(self.scheduler)
+            check_workers(self._client)
         elif self._client is None and self.workers > 1 and n_tasks > 1:
             from dask.distributed import Client
 
             self._own_cluster = _local_cluster(self.workers)
             self._client = self._own_client = Client(self._own_cluster)
+            check_workers(self._client)
         return self._client
 
     def run(self, tasks: list):
