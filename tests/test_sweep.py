@@ -321,6 +321,18 @@ def test_the_cli_resumes_and_lists(tiny, capsys, tmp_path):
         {0o666 & ~_umask()}                                       # cell files honour the umask
 
 
+def test_a_renamed_sweep_reuses_the_cells(tiny, tmp_path):
+    out = tmp_path / "renamed"
+    shutil.copytree(tiny.out, out)
+    p = tmp_path / "other.toml"
+    p.write_text(TINY.replace('name = "tiny"', 'name = "other"'))
+    res = S.run_sweep(S.load_sweep(p), out, workers=1, progress=False)
+    assert (res.computed, res.reused) == (0, 8)
+    assert json.loads(str(res.dataset["scenario"].values[0, 0, 0]))["name"] == "other"
+    for name in ("fz_kN", "lock_exceedance_per_hour", "seed"):
+        assert res.dataset[name].values.tobytes() == tiny.ds[name].values.tobytes()
+
+
 def test_dask_workers_with_the_nanny_malloc_setting_are_flagged(cluster):
     # the plain LocalCluster recipe keeps Dask's MALLOC_TRIM_THRESHOLD_ (2.5x slower, same results)
     with pytest.warns(UserWarning, match="MALLOC_TRIM_THRESHOLD_"):

@@ -587,14 +587,15 @@ def _json_default(o):
 
 
 def read_cell(folder: Path, cell: Cell) -> dict | None:
-    """The finished record of ``cell`` in ``folder/cells``, or None (missing, unreadable, other format)."""
+    """The finished record of ``cell`` in ``folder/cells``, or None (missing, unreadable, other format).
+    A record of the same scenario under another name (a renamed sweep) counts: the key ignores names."""
     p = Path(folder) / "cells" / f"{cell.key}.json"
     try:
         rec = json.loads(p.read_text())
     except (OSError, ValueError):
         return None
     if not isinstance(rec, dict) or rec.get("format") != CELL_FORMAT or rec.get("key") != cell.key \
-            or rec.get("scenario") != cell.scenario:
+            or not isinstance(rec.get("scenario"), dict) or cell_key(rec["scenario"]) != cell.key:
         return None
     return rec
 
@@ -614,7 +615,7 @@ def write_cell(folder: Path, rec: dict) -> dict:
 #: Dask's nanny starts every worker process with ``MALLOC_TRIM_THRESHOLD_=65536``
 #: (``distributed.nanny.pre-spawn-environ``). Setting it switches off glibc's dynamic mmap
 #: threshold, so each of the fast path's many temporary arrays of more than 128 kB is mapped and
-#: unmapped anew: the simulation runs about 2.5x slower (measured, docs/developer/benchmarks.md).
+#: unmapped anew: the simulation runs about 2.5x slower (measured, docs/user/sweeps.md).
 #: The local cluster leaves it unset; for remote workers, see docs/user/sweeps.md.
 MALLOC_TRIM_KEY = "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_"
 
@@ -767,7 +768,7 @@ def assemble(sweep: Sweep, records: dict):
             seed[i + (k,)] = -1 if run["seed"] is None else run["seed"]
             rlen[i + (k,)] = run["simulated_s"]
             tfail[i + (k,)] = _nan(run["first_lock_failure_s"])
-        scen[i] = json.dumps(r["scenario"], sort_keys=True)
+        scen[i] = json.dumps(c.scenario, sort_keys=True)      # this sweep's (its name), same physics as the file
         keys[i] = c.key
     data = {ch: (dims + ("probability",), lv[ch]) for ch in chans}
     ratio = None
@@ -888,7 +889,7 @@ class Engine:
         elif self._client is None and self.workers > 1 and n_tasks > 1:
             from dask.distributed import Client
 
-            self._own_cluster = _local_cluster(self.workers)
+            self._own_cluster = _local_cluster(min(self.workers, n_tasks))
             self._client = self._own_client = Client(self._own_cluster)
             check_workers(self._client)
         return self._client

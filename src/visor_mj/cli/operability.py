@@ -24,7 +24,7 @@ fails is censored at its length (the number of censored runs is in the legend).
 Cost: the grid simulates headings x speeds x runs x hours-per-run hours of sea (7 x 4 x 6 x 1 =
 168 h with the defaults) and the failure runs N x failure-hours more (20 h); with the defaults
 that took about 2 minutes on one core of the 2-core development machine, about 0.6 s per
-simulated hour with the set-up of each cell (docs/developer/benchmarks.md). Cells run in
+simulated hour with the set-up of each cell (docs/user/sweeps.md). Cells run in
 parallel on --workers. A rerun into the same --out reuses the finished cells (DIR/cells/).
 
 Writes DIR/operability.png and DIR/operability.nc (the grid Dataset of the sweep, the two plotted
