@@ -226,6 +226,8 @@ def _edges(c, lo=None, hi=None, pad=None):
 
 def _polar(ax, heads, speeds, values, norm, cmap, title, fmt, label):
     """Pcolormesh of ``values[heading, speed]`` at angle 180° − heading, mirrored to port."""
+    import matplotlib
+
     th_e = np.radians(_edges(180.0 - np.asarray(heads)[::-1], lo=0.0, hi=180.0, pad=7.5))
     r_e = _edges(speeds, lo=0.0, pad=2.5)
     C = np.asarray(values, float)[::-1].T          # (speed, theta ascending)
@@ -239,34 +241,36 @@ def _polar(ax, heads, speeds, values, norm, cmap, title, fmt, label):
     ax.set_thetagrids([0, 45, 90, 135, 180, 225, 270, 315],
                       ["180° head", "135°", "90° beam", "45°", "0° following", "45°", "90°", "135°"])
     ax.set_rlim(0, r_e[-1])
-    ax.set_rlabel_position(200)
+    ax.set_rticks(list(speeds))
+    ax.set_yticklabels([f"{v:g} kn" for v in speeds], fontsize=7)
+    ax.set_rlabel_position(180)
     ax.set_title(title, fontsize=10, pad=22)
     if C.size <= 60:
+        cmap_ = matplotlib.colormaps[cmap]
         for i, h in enumerate(heads):
             for j, v in enumerate(speeds):
                 val = float(np.asarray(values)[i, j])
-                ax.text(math.radians(180.0 - h), v, fmt(val), ha="center", va="center", fontsize=7)
-    cb = ax.figure.colorbar(m, ax=ax, pad=0.12, shrink=0.8)
+                r, g, b, _ = cmap_(norm(val)) if np.isfinite(val) else (1, 1, 1, 1)
+                ink = "white" if 0.299 * r + 0.587 * g + 0.114 * b < 0.45 else "black"
+                ax.text(math.radians(180.0 - h), v, fmt(val), ha="center", va="center", fontsize=7, color=ink)
+    cb = ax.figure.colorbar(m, ax=ax, pad=0.16, shrink=0.8)
     cb.set_label(label)
     return m
 
 
 def plot_operability(ds, fail, path) -> Path:
     """The polar panels (and the failure-time panel when ``fail`` is given), written atomically."""
-    import matplotlib
     from matplotlib import colors
+    from matplotlib.figure import Figure
 
     from .fileio import atomic_savefig
-
-    matplotlib.use("Agg", force=False) if matplotlib.get_backend() == "" else None
-    import matplotlib.pyplot as plt
 
     heads = ds["ship_heading_deg"].values
     speeds = ds["ship_speed_kn"].values
     ut = ds["atlantic_lock_utilisation"].values
     ph = ds["any_lock_failure_per_hour"].values
     n = 3 if fail is not None else 2
-    fig = plt.figure(figsize=(5.4 * n, 5.2))
+    fig = Figure(figsize=(5.4 * n, 5.2))              # no pyplot: no GUI backend, nothing to close
     ax1 = fig.add_subplot(1, n, 1, projection="polar")
     vmax = max(2.0, float(np.nanmax(ut)) if np.isfinite(ut).any() else 2.0)
     _polar(ax1, heads, speeds, ut, colors.TwoSlopeNorm(vmin=0.0, vcenter=1.0, vmax=vmax), "RdYlGn_r",
@@ -301,5 +305,4 @@ def plot_operability(ds, fail, path) -> Path:
         ax3.legend(loc="upper left", fontsize=8)
     fig.tight_layout()
     atomic_savefig(fig, path, dpi=110)
-    plt.close(fig)
     return Path(path)
