@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import time
 
 import mujoco
@@ -123,6 +124,7 @@ def sweep_engines(hours: float = 1.0, runs: int = 6):
     sw = make_sweep(axes={"sea.hs": [3.0, 4.0, 5.0, 5.5], "ship.speed_kn": [10.0, 15.0]},
                     settings={"run.hours": hours, "run.runs": runs, "visor.lock_failure": False}, name="bench")
     rows, sets = [], []
+    load0 = os.getloadavg()[0]
     _warm_worker()
     with tempfile.TemporaryDirectory() as tmp:
         t, r = timed(run_sweep, sw, f"{tmp}/inproc", workers=1, progress=False, filename=None)
@@ -148,7 +150,8 @@ def sweep_engines(hours: float = 1.0, runs: int = 6):
     base = rows[1][1]
     for name, t in rows:
         print(f"| {name} | {t:.1f} | {base / t:.2f}x |")
-    print(f"Datasets identical on all three engines: {same}")
+    print(f"Datasets identical on all three engines: {same}; load average {load0:.1f} before, "
+          f"{os.getloadavg()[0]:.1f} after, on {os.cpu_count()} cores (other jobs share them)")
     return rows, same
 
 
