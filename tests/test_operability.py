@@ -2,7 +2,6 @@
 seeds at a larger Hs give larger lock forces), the failure runs and the Kaplan-Meier estimate."""
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 import pytest
