@@ -142,7 +142,8 @@ def sweep_engines(hours: float = 1.0, runs: int = 6):
             finally:
                 client.close()
                 cluster.close()
-            rows.append((f"LocalCluster, {n} worker{'s' if n > 1 else ''} (start + warm-up {t_start:.1f} s, not counted)",
+            label = f"LocalCluster, {n} worker{'s' if n > 1 else ''}"
+            rows.append((f"{label} (start + warm-up {t_start:.1f} s, not counted)",
                          t))
             sets.append(r.dataset)
     same = all(sets[0].identical(d) for d in sets[1:])

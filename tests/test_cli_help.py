@@ -36,8 +36,8 @@ def _options():
 
 def test_the_walk_sees_every_subcommand():
     names = {n for n, _ in _subparsers(build_parser())}
-    assert {"sea", "rao", "visor", "visor tables", "visor plot", "run", "reproduce", "sspa", "video",
-            "demo"} <= names
+    assert {"sea", "rao", "visor", "visor tables", "visor plot", "visor attachments", "run", "reproduce", "sspa",
+            "video", "sweep", "operability", "demo"} <= names
 
 
 @pytest.mark.parametrize("sub, action, no_default", _options())

@@ -2,7 +2,6 @@
 seeds at a larger Hs give larger lock forces), the failure runs and the Kaplan-Meier estimate."""
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 import xarray as xr
@@ -76,7 +75,8 @@ def test_operability_writes_the_figure_and_the_grid(two_seas):
         assert u.dims == ("ship_heading_deg", "ship_speed_kn") and u.attrs["units"] == "1"
         assert list(ds["ship_heading_deg"].values) == [150.0, 180.0] and list(ds["ship_speed_kn"].values) == [10, 15]
         np.testing.assert_array_equal(
-            u, ds["lock_atlantic_kN"].sel(probability=1e-4).median("member") / ds["lock_capacity_kN"].sel(lock="atlantic"))
+            u, ds["lock_atlantic_kN"].sel(probability=1e-4).median("member")
+            / ds["lock_capacity_kN"].sel(lock="atlantic"))
         p = ds["any_lock_failure_per_hour"].values
         assert np.all((p >= 0) & (p <= 1))
         assert ds["scenario"].size == 4

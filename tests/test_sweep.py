@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from visor_mj import sweep as S
 from visor_mj.cli import main
 from visor_mj.errors import VisorInputError
-from visor_mj import sweep as S
 
 #: a tiny sweep: 2 x 2 grid x 2 members, two 72 s runs per cell (about 19 encounters each)
 TINY = """\

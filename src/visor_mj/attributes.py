@@ -215,7 +215,8 @@ def sweep_attrs_of(name: str) -> dict[str, str]:
         units, long_name = SWEEP_ATTRS[name]
     elif name.endswith("_spread") and name[: -len("_spread")] in CHANNEL_ATTRS:
         units, ln = CHANNEL_ATTRS[name[: -len("_spread")]]
-        long_name = f"quantiles over the ensemble members of the level exceeded with the probability per encounter: {ln}"
+        long_name = ("quantiles over the ensemble members of the level exceeded with the probability per "
+                     f"encounter: {ln}")
     elif name in CHANNEL_ATTRS:
         units, ln = CHANNEL_ATTRS[name]
         long_name = (f"level exceeded with the probability per encounter of the probability coordinate "

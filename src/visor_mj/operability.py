@@ -26,8 +26,8 @@ the empirical CDF of the failure times up to that length).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 

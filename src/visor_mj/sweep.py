@@ -72,9 +72,10 @@ import os
 import sys
 import tomllib
 import typing
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, fields
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -654,7 +655,8 @@ def check_workers(client) -> None:
     if slow:
         warnings.warn(f"{len(slow)} of {len(envs)} Dask worker(s) run with MALLOC_TRIM_THRESHOLD_ set, which slows "
                       "the simulation about 2.5x; start them with the Dask setting "
-                      "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_ = null (docs/user/sweeps.md)")
+                      "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_ = null (docs/user/sweeps.md)",
+                      stacklevel=2)
 
 
 def connect(scheduler: str, timeout: float = 20.0):
