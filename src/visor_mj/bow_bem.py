@@ -87,9 +87,11 @@ DEFAULT_H = 0.6
 COARSE_H = 1.2
 #: Lid depth below the free surface as a fraction of the wetted depth of the ship.
 LID_DEPTH_FRACTION = 0.01
-#: Lid panel radius (capytaine ``faces_max_radius``), m. A 2.4 m lid left irregular-frequency
-#: spikes near 0.24 and 0.29 Hz at d = 12 m; 1.2 m is smooth over 0.17-0.29 Hz, and 0.6 m changes
-#: the visor values by < 1 % (measured with h = 1.2 m; provenance "lid").
+#: Lid panel radius (capytaine ``faces_max_radius``), m. Without a lid, or with a 2.4 m one, the
+#: visor values at d = 12 m show irregular-frequency spikes near 0.22-0.24 and 0.29 Hz (the
+#: ship's first irregular frequency is about 0.23 Hz); with 1.2 m they vary smoothly over
+#: 0.15-0.30 Hz (provenance "frequency_sweep"; the step between 0.17 and 0.18 Hz is there
+#: without a lid too), and halving it changes them by < 0.2 % (provenance "lid_sensitivity").
 LID_RADIUS_M = 1.2
 #: Height of the vertical walls that continue the hull and visor sides above the deck and the
 #: visor top (mesh ``top="walls"``), m above baseline: above the water at every level tabulated
