@@ -81,12 +81,15 @@ def test_the_orbital_velocity_is_the_deep_water_one_of_each_component():
 
 
 def _coeffs():
+    from visor_mj.bow_bem import BowTables
+
     d = np.linspace(6.5, 15.4, 12)
     u = d - d[0]
     # linear in the water level, which the monotone cubics reproduce exactly
-    lin = {"a_z3": 1e3 * u, "a_x3": -300 * u, "a_t3": 2e3 * u, "b_z3": 50 * u, "b_x3": -10 * u, "b_t3": 90 * u}
-    inf = {"a_z3": 1.2e3 * u, "a_x3": -400 * u, "a_t3": 2.5e3 * u}
-    return B.BowCoefficients(d, lin, inf, hinge=(134.65, 14.3))
+    cols = {"d_m": d, "trim_deg": 0 * d, "a_z3_kg": 1e3 * u, "a_x3_kg": -300 * u, "a_theta3_kg_m": -2e3 * u,
+            "b_z3_kg_s": 50 * u, "b_x3_kg_s": -10 * u, "b_theta3_kg_m_s": -90 * u, "inf_a_z3_kg": 1.2e3 * u,
+            "inf_a_x3_kg": -400 * u, "inf_a_theta3_kg_m": -2.5e3 * u}
+    return B.BowCoefficients(BowTables(cols), table_hinge=(134.65, 14.3))
 
 
 def test_impact_on_entry_keeps_only_the_rising_water():

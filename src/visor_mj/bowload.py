@@ -108,89 +108,65 @@ class BowTablesLike(Protocol):
     def coefficients(self, d) -> dict: ...
 
 
-#: The wetted-bow coefficients of the visor panels (``python scripts/make_bow_tables.py``).
-BOW_TABLE_CSV = "visor_bow_hydro.csv"
-#: The table's columns: the largest over the VALC106 frequencies (f = 0.172, 0.208, 0.263 Hz) and
-#: the infinite-frequency (water-entry) limit. Moments are about the hinge axis of the table's
-#: provenance, positive opening (about −y).
-_COLS = {"a_z3": "a_z3_kg", "a_x3": "a_x3_kg", "a_t3": "a_theta3_kg_m", "b_z3": "b_z3_kg_s",
-         "b_x3": "b_x3_kg_s", "b_t3": "b_theta3_kg_m_s"}
-_INF = {"a_z3": "inf_a_z3_kg", "a_x3": "inf_a_x3_kg", "a_t3": "inf_a_theta3_kg_m"}
-
-
 class BowCoefficients:
     """The wetted-bow coefficients as functions of the water level d (:class:`BowTablesLike`).
 
-    The linear terms A_k3 ξ̈r + B_k3 ξ̇r use the largest value over the VALC106 frequencies, as
-    VALC106 §3.3.1 does for m33 (the wave-frequency radiation). The impact terms take dA_k3/dz of
-    the **infinite-frequency** added mass: water entry is a high-frequency event, in which the free
-    surface acts as φ = 0 (von Karman 1929, Wagner 1932); dB_k3/dz comes from the frequency set
-    (B vanishes at infinite frequency). Each column is a monotone cubic (PCHIP) in d with its
-    analytic derivative; 0 below the lowest level, clamped above the highest. Moments are stored
-    about +y through ``hinge`` (the module's convention), converted from the table's opening-positive
-    moments.
+    A view of :class:`visor_mj.bow_bem.BowTables` (the one reader and interpolator of
+    ``models/estonia/visor_bow_hydro.csv``). The linear terms A_k3 ξ̈r + B_k3 ξ̇r use the largest
+    value over the VALC106 frequencies, as VALC106 §3.3.1 does for m33 (the wave-frequency
+    radiation). The impact terms take dA_k3/dz of the **infinite-frequency** added mass: water
+    entry is a high-frequency event, in which the free surface acts as φ = 0 (von Karman 1929,
+    Wagner 1932); dB_k3/dz comes from the frequency set (B vanishes at infinite frequency).
+    Moments are returned about +y through ``hinge`` (the module's convention): the table's
+    opening-positive moments about its own hinge ``table_hinge`` (x, z), negated, and moved with
+    M' = M + (h − h') × F, applied to the interpolated values (so the transfer is exact).
     """
 
-    def __init__(self, d, lin: dict, inf: dict, hinge):
-        from scipy.interpolate import PchipInterpolator
+    _ROWS = {"z": "z3", "x": "x3", "t": "theta3"}
 
-        self.d = np.asarray(d, dtype=float)
-        if self.d.size < 4 or np.any(np.diff(self.d) <= 0):
-            raise VisorInputError("bow tables: d_m must have >= 4 strictly increasing levels")
-        self.z_low, self.z_top = float(self.d[0]), float(self.d[-1])
-        self.hinge = (float(hinge[0]), float(hinge[1]))
-        self._lin = {k: np.asarray(v, float) for k, v in lin.items()}
-        self._inf = {k: np.asarray(v, float) for k, v in inf.items()}
-        self._f = {k: PchipInterpolator(self.d, v) for k, v in self._lin.items()}
-        self._g = {k: PchipInterpolator(self.d, v).derivative() for k, v in self._inf.items()}
-        self._g.update({k: PchipInterpolator(self.d, v).derivative() for k, v in self._lin.items()
-                        if k.startswith("b_")})
+    def __init__(self, tables, table_hinge, hinge=None):
+        self.tables = tables
+        self.z_low = float(tables.d[0])
+        self.table_hinge = (float(table_hinge[0]), float(table_hinge[1]))
+        self.hinge = self.table_hinge if hinge is None else (float(hinge[0]), float(hinge[1]))
 
     @classmethod
     def from_csv(cls, path=None) -> BowCoefficients:
-        """Read the shipped table (default ``models/estonia/visor_bow_hydro.csv`` and its provenance)."""
+        """The shipped table (default ``models/estonia/visor_bow_hydro.csv``) and the hinge of its
+        provenance (``hinge_point_m``)."""
         import json
         from pathlib import Path
 
+        from .bow_bem import load_bow_tables
         from .paths import ESTONIA_DIR
-        from .visor import _read_csv
 
-        p = Path(path) if path is not None else ESTONIA_DIR / BOW_TABLE_CSV
-        cols = _read_csv(p, label="bow tables")
-        missing = [c for c in ["d_m", *_COLS.values(), *_INF.values()] if c not in cols]
-        if missing:
-            raise VisorInputError(f"bow tables: column(s) {', '.join(missing)} missing from {p.name}")
+        p = Path(path) if path is not None else ESTONIA_DIR / "visor_bow_hydro.csv"
+        tables = load_bow_tables(p)
         prov = p.with_name(p.stem + "_provenance.json")
         try:
             hinge = json.loads(prov.read_text())["hinge_point_m"]
         except (OSError, ValueError, KeyError) as exc:
             raise VisorInputError(f"bow tables: {prov.name} must give hinge_point_m ({exc})") from None
-        sign = {k: (-1.0 if k.endswith("t3") else 1.0) for k in _COLS}      # opening-positive -> +y
-        lin = {k: sign[k] * cols[c] for k, c in _COLS.items()}
-        inf = {k: sign[k] * cols[c] for k, c in _INF.items()}
-        return cls(cols["d_m"], lin, inf, (hinge[0], hinge[2]))
+        return cls(tables, (hinge[0], hinge[2]))
 
     def moved_to(self, hinge) -> BowCoefficients:
-        """The same coefficients with the moments taken about another hinge axis (x, z), hull frame:
-        M' = M + (h − h') × F."""
-        rx, rz = self.hinge[0] - float(hinge[0]), self.hinge[1] - float(hinge[1])
-        lin, inf = dict(self._lin), dict(self._inf)
-        for tab in (lin, inf):
-            for a in ("a", "b"):
-                if f"{a}_t3" in tab:
-                    tab[f"{a}_t3"] = tab[f"{a}_t3"] + rz * tab[f"{a}_x3"] - rx * tab[f"{a}_z3"]
-        return BowCoefficients(self.d, lin, inf, hinge)
+        """The same coefficients with the moments about another hinge axis (x, z), hull frame."""
+        return BowCoefficients(self.tables, self.table_hinge, hinge)
 
     def coefficients(self, d) -> dict:
+        t = self.tables
         d = np.asarray(d, dtype=float)
-        dc = np.clip(d, self.z_low, self.z_top)
-        wet = d > self.z_low
-        inside = wet & (d < self.z_top)
         out = {}
-        for k, f in self._f.items():
-            out[k] = np.where(wet, f(dc), 0.0)
-        for k, g in self._g.items():
-            out["d" + k] = np.where(inside, g(dc), 0.0)
+        for k, c in self._ROWS.items():
+            sign = -1.0 if k == "t" else 1.0          # opening-positive (about -y) -> about +y
+            out[f"a_{k}3"] = sign * t.value(f"a_{c}", d)
+            out[f"b_{k}3"] = sign * t.value(f"b_{c}", d)
+            out[f"da_{k}3"] = sign * t.derivative(f"inf_a_{c}", d)
+            out[f"db_{k}3"] = sign * t.derivative(f"b_{c}", d)
+        rx, rz = self.table_hinge[0] - self.hinge[0], self.table_hinge[1] - self.hinge[1]
+        if rx or rz:
+            for key in ("a", "b", "da", "db"):
+                out[f"{key}_t3"] = out[f"{key}_t3"] + rz * out[f"{key}_x3"] - rx * out[f"{key}_z3"]
         return out
 
 
