@@ -210,7 +210,8 @@ def main(argv=None) -> int:
         rz = tab["inf_a_x3_kg"][i] / ai if ai > 0 else float("nan")
         rv = tab["a_x3_kg"][i] / az if az != 0 else float("nan")
         sp = checks["strip_check"]["closefit_over_panel"][i]
-        print(f"{d:6.2f} {tab['trim_deg'][i]:5.2f} {ai / 1e3:10.2f} {rz:6.3f} {tab['inf_a_theta3_kg_m'][i] / 1e3:9.1f} | "
+        at3 = tab['inf_a_theta3_kg_m'][i] / 1e3
+        print(f"{d:6.2f} {tab['trim_deg'][i]:5.2f} {ai / 1e3:10.2f} {rz:6.3f} {at3:9.1f} | "
               f"{az / 1e3:8.2f} {rv:6.3f} {tab['a_theta3_kg_m'][i] / 1e3:9.1f} {tab['b_z3_kg_s'][i] / 1e3:9.2f} | "
               f"{sp if sp is not None else float('nan'):11.3f}")
     return 0

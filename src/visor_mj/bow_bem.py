@@ -665,7 +665,8 @@ def bow_visor_coefficients(lines, levels=DEFAULT_LEVELS, h: float = DEFAULT_H, f
     data["a33_body"] = (("d", "freq"), stack("a33_body"),
                         {"units": "kg", "long_name": "heave added mass of the whole ship (capytaine, body level)"})
     data["sum_check_rel"] = (("d", "freq"), rel(stack("a33_sum"), stack("a33_body")),
-                             {"units": "1", "long_name": "all-panel pressure integral / capytaine heave added mass - 1"})
+                             {"units": "1",
+                              "long_name": "all-panel pressure integral / capytaine heave added mass - 1"})
     data["recip_open_rel"] = (("d", "freq"), rel(stack("a_3open"), stack("a_open_cpt")),
                               {"units": "1", "long_name": "heave force radiated by the visor-only hinge rotation / "
                                                           "hinge moment on the visor due to heave - 1 (added mass)"})
@@ -730,7 +731,7 @@ def build_bow_tables(lines, out_dir=None, levels=DEFAULT_LEVELS, h: float = DEFA
     convergence, lid, trim and strip checks). Returns ``(table dict, provenance dict, dataset)``."""
     import capytaine
 
-    t0 = _dt.datetime.now(_dt.timezone.utc)
+    t0 = _dt.datetime.now(_dt.UTC)
     P = hull_particulars()
     ds = bow_visor_coefficients(lines, levels, h, freqs_hz, lid=lid, particulars=P, progress=progress,
                                 reciprocity=reciprocity)
@@ -795,7 +796,8 @@ def build_bow_tables(lines, out_dir=None, levels=DEFAULT_LEVELS, h: float = DEFA
             "infinite-frequency one (table), so the choice moves the impact term by the difference of the two slopes."),
         "levels_m": lst(ds.d.values),
         "trim_deg": lst(ds.trim_deg.values, 5),
-        "water_level_at_bulkhead_m": lst([waterline_pose(d, P).water_level(lines.v.x_bulkhead) for d in ds.d.values], 5),
+        "water_level_at_bulkhead_m": lst([waterline_pose(d, P).water_level(lines.v.x_bulkhead)
+                                          for d in ds.d.values], 5),
         "water_level_at_stem_top_m": lst([waterline_pose(d, P).water_level(float(lines.v.stem_x(lines.v.z_top)))
                                           for d in ds.d.values], 5),
         "hull_panels": [int(x) for x in ds.hull_panels.values],
@@ -842,7 +844,7 @@ def build_bow_tables(lines, out_dir=None, levels=DEFAULT_LEVELS, h: float = DEFA
             "note": "PCHIP slopes of the two A_z3 columns at the levels (what eq. 15 multiplies by xi_r_dot^2)"}
     if extra:
         prov.update(extra)
-    prov["elapsed_s"] = round((_dt.datetime.now(_dt.timezone.utc) - t0).total_seconds(), 1)
+    prov["elapsed_s"] = round((_dt.datetime.now(_dt.UTC) - t0).total_seconds(), 1)
     if write:
         write_bow_tables(out_dir, tab, prov)
     return tab, prov, ds
