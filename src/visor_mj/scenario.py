@@ -91,6 +91,14 @@ class VisorConfig:
     froude_krylov: str = "valc106"
     orbital_flow: bool = True
     attachments: str = "auto"
+    lock_model: str = "rigid"
+    lock_damping_ratio: float = 0.05
+    failure_dt: float = 1.0e-4
+    failure_load_dt: float = 1.0e-3
+    failure_margin: float = 0.05
+    hinge_capacity_each_kN: float | None = None
+    contact: bool = True
+    ramp: bool = True
 
 
 @dataclass(frozen=True)
@@ -119,6 +127,7 @@ CHOICES: dict[tuple[str, str], tuple[str, ...]] = {
     ("visor", "load_model"): ("valc106", "bow"),
     ("visor", "impact"): ("always", "entry"),
     ("visor", "froude_krylov"): ("valc106", "consistent"),
+    ("visor", "lock_model"): ("rigid", "compliant"),
     ("physics", "preset"): tuple(PRESETS),
 }
 
@@ -318,6 +327,7 @@ def _validate(sc: Scenario) -> Scenario:
             require_positive(f"visor.lock_stiffness_MN_per_m.{k}", val)
     if v.hinge_capacity_kN is not None:
         require_positive("visor.hinge_capacity_kN", v.hinge_capacity_kN)
+    _validate_failure(v)
     for k in ("tables", "mesh", "bow_wave_table", "steady_force_table", "attachments"):
         p = getattr(v, k)
         if k == "attachments" and p in ATTACHMENT_CHOICES:
@@ -337,6 +347,24 @@ def _validate(sc: Scenario) -> Scenario:
     if not isinstance(o.full_series, bool):
         raise VisorInputError("output.full_series must be true or false")
     return sc
+
+
+def _validate_failure(v: VisorConfig) -> None:
+    """The keys of the failure model (``lock_model = "compliant"``, :mod:`visor_mj.sim.failure`)."""
+    require_positive("visor.lock_damping_ratio", v.lock_damping_ratio, allow_zero=True)
+    require_positive("visor.failure_dt", v.failure_dt)
+    require_positive("visor.failure_load_dt", v.failure_load_dt)
+    if v.failure_dt > 1e-3:
+        raise VisorInputError(f"visor.failure_dt must be <= 0.001 s to resolve the lock mode, got {v.failure_dt}")
+    if v.failure_load_dt < v.failure_dt:
+        raise VisorInputError("visor.failure_load_dt must be >= visor.failure_dt")
+    if not 0.0 <= v.failure_margin < 1.0:
+        raise VisorInputError(f"visor.failure_margin must be in [0, 1), got {v.failure_margin}")
+    if v.hinge_capacity_each_kN is not None:
+        require_positive("visor.hinge_capacity_each_kN", v.hinge_capacity_each_kN)
+    for k in ("contact", "ramp"):
+        if not isinstance(getattr(v, k), bool):
+            raise VisorInputError(f"visor.{k} must be true or false, got {getattr(v, k)!r}")
 
 
 def load_scenario(path, preset: str | None = None) -> Scenario:
@@ -390,6 +418,14 @@ FIELD_DOCS: dict[str, str] = {
     "visor.froude_krylov": '"valc106" (eq. 14 on top of the pressure to the wave surface) | "consistent"',
     "visor.orbital_flow": "bow model: the wave's orbital velocity in the relative flow (false: calm water)",
     "visor.attachments": '"auto" | "valc106" | "shipped" | a file: the hinges and locks',
+    "visor.lock_model": '"rigid" (one rigid lock constraint, static split) | "compliant" (failure model)',
+    "visor.lock_damping_ratio": "compliant: damping ratio of the locked visor's lock mode",
+    "visor.failure_dt": "s, compliant: time step of the failure model (lock mode ~200 rad/s)",
+    "visor.failure_load_dt": "s, compliant: update interval of the load on the moved visor",
+    "visor.failure_margin": "compliant: the failure model starts at (1 - margin) x capacity",
+    "visor.hinge_capacity_each_kN": "kN per hinge, compliant: a hinge fails above it (none: never)",
+    "visor.contact": "compliant: contact of the visor with the hull's parts and the ramp",
+    "visor.ramp": "compliant: the bow ramp with its locks ([ramp] of the attachment data)",
     "output.channels": '"all" or a list of channel names',
     "output.window_s": "± seconds around each of the largest F_Z peaks",
     "output.windows_per_run": "windows written per run",
@@ -400,7 +436,7 @@ FIELD_DOCS: dict[str, str] = {
 EXAMPLES = {"ship.bow_wave_m": 1.0, "visor.tables": "path/visor_hydro.csv", "visor.mesh": "path/visor.stl",
             "visor.bow_wave_table": "path.csv", "visor.steady_force_table": "path.csv",
             "visor.lock_stiffness_MN_per_m": {"atlantic": 2000, "side_port": 1000, "side_starboard": 1000},
-            "visor.hinge_capacity_kN": 5000.0}
+            "visor.hinge_capacity_kN": 5000.0, "visor.hinge_capacity_each_kN": 3000.0}
 
 
 def _toml_value(v) -> str:

@@ -23,6 +23,7 @@ COMMANDS = [
     "reproduce",
     "sspa",
     "video",
+    "failure",
     "demo",
 ]
 

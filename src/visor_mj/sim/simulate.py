@@ -106,6 +106,8 @@ class RunResult:
     series: object = None
     #: every channel at the time of the F_Z maximum of each encounter (load components of the peaks)
     at_fz_peak: dict = None
+    #: lock_model "compliant": the failure model's windows at 1 ms (:mod:`visor_mj.sim.failure`)
+    failure: object = None
 
     def to_netcdf(self, path):
         """Write the windows (and metadata as attributes) with the h5netcdf engine."""
@@ -670,6 +672,9 @@ class Simulator:
     def run(self, run: int = 0, method: str | None = None, progress: bool = True, hours: float | None = None,
             components=None) -> RunResult:
         """Simulate one run (seed ``scenario.sea.seeds[run]``). See :func:`simulate`."""
+        if self.sc.visor.lock_model == "compliant":
+            from .failure import run_compliant
+            return run_compliant(self, run, method, progress, hours, components)
         method = method or self.sc.run.method
         if method not in ("fast", "exact"):
             raise VisorInputError(f"method must be 'fast' or 'exact', got {method!r}")
