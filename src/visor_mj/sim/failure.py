@@ -19,6 +19,7 @@ unchanged bit for bit) runs a scenario as follows.
    * after the first failure the hydrodynamic load follows the visor's own pose every
      ``failure_load_dt`` (:mod:`visor_mj.sim.posed`: the moved visor's wetted panels and their
      relative flow; the momentum terms at the relative motion of the moved visor), vectorised numpy;
+     as the visor opens its inside floods (:data:`FLOOD_ANGLE_DEG`);
    * the hinges (two connect equalities) fail when their force exceeds
      ``hinge_capacity_each_kN``; with both gone the visor is a free body (flooded shell: the
      pressure inside and outside its plating cancels, leaving the buoyancy of the steel), under
@@ -67,7 +68,9 @@ POST_DT = 1.0e-3
 POST_SWITCH_S = 0.5
 POST_LOSS_S = 10.0
 RECORD_DT = 1.0e-3
-#: the opened visor's inside floods beyond this opening angle (its back is open to the sea)
+#: the opened visor's inside floods as it opens (its back open to the sea): the flooded fraction
+#: grows with the largest opening angle reached, from 0 at the seat to 1 at this angle, and stays
+#: (the water inside does not leave when the visor falls back)
 FLOOD_ANGLE_DEG = 5.0
 RHO_STEEL = 7850.0
 #: relative-flow coefficient of a free visor when the load model has none (load_model "valc106")
@@ -177,6 +180,7 @@ class FailureSim:
         self.data.eq_active[:] = 1
         self.events = []
         self.lost = False
+        self.flooded = 0.0
         self._qc_prev = np.zeros(2)
 
     @property
@@ -456,12 +460,12 @@ class FailureSim:
             level = float(L.visor_draught(xr, sim.calm_draught, sim.bow_wave)[0])
             wet = pan.wet(A, h_new, level)
             com_h = h_new + A @ (inf.com_hull - h)
-            if abs(math.degrees(th)) < FLOOD_ANGLE_DEG:
-                fxa, fza, mya, _ = pan.pressure(wet, level, fk * float(e[0][0]), h_new, rho, g)
-            else:
-                _, _, _, wa = pan.pressure(wet, level, 0.0, h_new, rho, g)
-                fxa, fza = 0.0, rho * g * inf.mass / RHO_STEEL * wa / pan.area
-                mya = -(com_h[0] - h_new[0]) * fza
+            self.flooded = max(self.flooded, min(max(math.degrees(th), 0.0) / FLOOD_ANGLE_DEG, 1.0))
+            phi = self.flooded
+            fxa, fza, mya, wa = pan.pressure(wet, level, fk * float(e[0][0]), h_new, rho, g)
+            steel = rho * g * inf.mass / RHO_STEEL * wa / pan.area          # the plating's own buoyancy
+            fxa, fza = (1.0 - phi) * fxa, (1.0 - phi) * fza + phi * steel
+            mya = (1.0 - phi) * mya - phi * (com_h[0] - h_new[0]) * steel
             groups = [(fxa, fza, mya, h_new)]
             # b: the momentum load at the relative motion of the moved visor, its point moved with it
             pb = h_new + A @ (np.array([float(ld["px_b"][0]), 0.0, float(ld["pz_b"][0])]) - h)
