@@ -25,7 +25,6 @@ import datetime as dt
 import hashlib
 import json
 import sys
-from pathlib import Path
 
 import numpy as np
 

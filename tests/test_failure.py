@@ -185,7 +185,7 @@ def test_drop_onto_the_forepeak_deck_balances_momentum(base):
     Fc, nc = [], []
     for _ in range(6000):
         fs.step(0.0, 0.0, np.zeros(6), check=False)
-        hc, rc, n = fs.contact_forces()
+        hc, _, n = fs.contact_forces()
         Fc.append(hc)
         nc.append(n)
         v.append(v_com())
@@ -289,7 +289,7 @@ def failing():
 
 
 def test_the_failure_run_logs_every_element_in_time_order(failing):
-    sim, r = failing
+    _, r = failing
     ev = r.events
     t = [e["time_s"] for e in ev]
     assert t == sorted(t)
@@ -308,13 +308,13 @@ def test_the_failure_run_logs_every_element_in_time_order(failing):
     assert np.nanmax(np.abs(f["contact_hull_fz_kN"].values)) > 0.0
     # the failure window is among the windows (video --event failure)
     from visor_mj.cli.video import pick_window
-    series, tc = pick_window(r, "failure", 10.0)
+    series, _ = pick_window(r, "failure", 10.0)
     assert np.nanmin(series["time_s"]) <= t[0] <= np.nanmax(series["time_s"])
 
 
 def test_the_load_path_closes_in_the_failure_window(failing):
     """hinge + locks + seat + contact = hydrodynamic load + weight + inertia at every sample."""
-    sim, r = failing
+    _, r = failing
     w = r.windows.isel(window=-1)
     t = w.time_s.values
     t0 = r.metadata["first_failure_s"] - 0.5

@@ -163,10 +163,10 @@ class FailureSim:
         self._arm = np.array([m.dof_armature[0], m.dof_armature[1]])
         inf = sim.info
         self._R0 = rot_up(inf.trim_rad)
-        self._geom_visor = set(int(g) for g in fi.visor_geoms)
-        self._geom_hull = set(int(g) for g in fi.hull_geoms)
-        self._geom_ramp = set(int(g) for g in fi.ramp_geoms)
-        self._geom_lug = set(int(g) for g in fi.lug_geoms)
+        self._geom_visor = {int(g) for g in fi.visor_geoms}
+        self._geom_hull = {int(g) for g in fi.hull_geoms}
+        self._geom_ramp = {int(g) for g in fi.ramp_geoms}
+        self._geom_lug = {int(g) for g in fi.lug_geoms}
         self._panels = None
         self.reset_state()
 

@@ -289,7 +289,7 @@ def build_failure_model(info: ModelInfo, hinges: dict, *, dt: float = 1e-4, damp
         spec.add_sensor(name="ramp_angle", type=S.mjSENS_JOINTPOS, objtype=O.mjOBJ_JOINT, objname="ramp_hinge")
 
     model = spec.compile()
-    nid = lambda o, n: mujoco.mj_name2id(model, o, n)  # noqa: E731
+    nid = lambda o, n: mujoco.mj_name2id(model, o, n)
     ids = {"ship": nid(O.mjOBJ_BODY, "ship"), "visor": nid(O.mjOBJ_BODY, "visor"),
            "visor_qpos": int(model.jnt_qposadr[nid(O.mjOBJ_JOINT, "visor_free")]),
            "visor_dof": int(model.jnt_dofadr[nid(O.mjOBJ_JOINT, "visor_free")])}
