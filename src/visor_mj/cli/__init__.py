@@ -25,6 +25,7 @@ COMMANDS = [
     "sweep",
     "operability",
     "video",
+    "failure",
     "demo",
 ]
 
