@@ -78,7 +78,8 @@ def main():
               f"{(pk - f0) / (fst - f0):.3f}")
     k, lv = inf.lock_stiffness, inf.lock_lever
     z2 = sim.sc.visor.lock_damping_ratio * math.sqrt(np.sum((k * lv * lv)[1:]) / np.sum(k * lv * lv))
-    print(f"   (a damped oscillator with the side locks' zeta' = {z2:.4f}: {1 + math.exp(-math.pi * z2 / math.sqrt(1 - z2 * z2)):.3f})")
+    osc = 1 + math.exp(-math.pi * z2 / math.sqrt(1 - z2 * z2))
+    print(f"   (a damped oscillator with the side locks' zeta' = {z2:.4f}: {osc:.3f})")
     peaks = []
     for dt in (4e-4, 2e-4, 1e-4, 5e-5):
         fs = FailureSim(sim, contact=False, ramp=False, dt=dt)
@@ -102,7 +103,8 @@ def main():
         fs.step(0.0, 0.0, np.zeros(6), check=False)
         E.append(fs.visor_energy())
         ke.append(E[-1] - inf.mass * L.G * fs.data.xipos[fs._vid, 2])
-    print(f"3. free swing from 60 deg, dt 1 ms, 8 s: max |E - E0| / max KE = {np.max(np.abs(np.array(E) - E0)) / max(ke):.2e}")
+    drift = np.max(np.abs(np.array(E) - E0)) / max(ke)
+    print(f"3. free swing from 60 deg, dt 1 ms, 8 s: max |E - E0| / max KE = {drift:.2e}")
     fs = FailureSim(sim, contact=True, ramp=False, dt=1e-4)
     fs.set_intact(np.zeros(3, bool))
     fs.reset(0.0, (0, 0, 0), (0, 0, 0))
@@ -131,7 +133,8 @@ def main():
     i0 = int(np.flatnonzero(np.array(nc) > 0)[0])
     dp = inf.mass * (v[-1] - v[i0])
     imp = 1e-4 * (Fc[i0:].sum(axis=0) + np.array([0, 0, -inf.mass * L.G]) * (len(Fc) - i0))
-    print(f"   drop 0.3 m onto the forepeak deck: impact {v[i0, 2]:.3f} m/s, peak contact {Fc[:, 2].max() / 1e6:.1f} MN; "
+    print(f"   drop 0.3 m onto the forepeak deck: impact {v[i0, 2]:.3f} m/s, "
+          f"peak contact {Fc[:, 2].max() / 1e6:.1f} MN; "
           f"m dv = ({dp[0]:.0f}, {dp[2]:.0f}) N s, impulse = ({imp[0]:.0f}, {imp[2]:.0f}) N s")
     # 4
     sc = default_scenario().with_(sea={"hs": 5.5}, visor={"lock_model": "compliant", "lock_failure": False})

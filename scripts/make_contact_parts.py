@@ -68,7 +68,7 @@ def main(argv=None) -> int:
     hull = trimesh.load(hull_path, force="mesh")
     out = ESTONIA_DIR / "coacd" / "contact"
     out.mkdir(parents=True, exist_ok=True)
-    prov = {"created_utc": dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
+    prov = {"created_utc": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
             "command": "python scripts/make_contact_parts.py", "gap_m": GAP_M, "threshold": THRESHOLD,
             "seed": 0, "hull_file_sha256": hashlib.sha256(hull_path.read_bytes()).hexdigest(),
             "x_from_m": geom.x_bulkhead - AFT_OF_BULKHEAD_M,
