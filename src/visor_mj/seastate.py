@@ -33,6 +33,33 @@ measures it against the direct cosine sum. Memory is bounded by the chunk size; 
 (4096 samples) keeps the phasor table (4096 × 2N doubles) in cache, which matters more than the
 arithmetic: the product is bound by reading that table (16·N bytes per sample).
 
+Discretisations
+---------------
+``discretisation`` of :func:`draw_components` (scenario key ``sea.discretisation``):
+
+* ``"valc106"`` (default, VALC106 §3.1): N equal bands, one frequency drawn uniformly in each,
+  a_i = sqrt(2 S(ω_i) Δω).
+* ``"equal_energy"``: N bands that each hold m0/N of the variance between the cut-offs; one
+  frequency per band drawn from the spectrum within the band (inverse of the cumulative
+  variance at (i + u_i)/N), and every a_i = sqrt(2 m0/N), so that Σa²/2 is the m0 between the
+  cut-offs for every seed.
+* ``"fine"``: the random-phase method: a deterministic equal-Δω grid (band centres),
+  a_i = sqrt(2 S(ω_i) Δω), random phases only. In the earth frame the record repeats after
+  2π/Δω (at N = 1000 and the base case, about 80 min): use it with many components.
+
+Directional spreading
+---------------------
+``spreading="cos2s"``: the short-crested sea S(ω, θ) = S(ω) D(θ − μ) with
+D(Δθ) = C(s) cos^{2s}(Δθ/2), C(s) = Γ(s + 1)/(2 √π Γ(s + ½)) (Longuet-Higgins, Cartwright &
+Smith 1963, "Observations of the directional spectrum of sea waves using the motions of a
+floating buoy", Ocean Wave Spectra, Prentice-Hall, 111-136), on −π < Δθ <= π. Each frequency
+component keeps its amplitude and gets one direction (the single-summation method, which keeps
+the record ergodic: Jefferys 1987, "Simulation of wave power devices", Applied Ocean Research 6),
+drawn stratified: the N components take the N equal-probability strata of D in a random order,
+each at a uniform position within its stratum. The frequencies and phases are those of the
+long-crested sea of the same seed (the direction draws come after them), so the 1-D spectrum of
+the components is exactly the long-crested one.
+
 Seeds
 -----
 All randomness comes from ``numpy.random.default_rng(seed)``: the same seed gives bit-identical
@@ -55,12 +82,19 @@ from .constants import G, KNOT  # noqa: F401
 OMEGA_MAX = 1.72
 
 SPECTRA = ("jonswap", "issc")
+#: ``sea.discretisation``: the VALC106 §3.1 random frequency per equal band, equal-energy bands,
+#: a fine deterministic grid with random phases (see the module docstring).
+DISCRETISATIONS = ("valc106", "equal_energy", "fine")
+#: ``sea.spreading``: long-crested, or cos^2s((θ − μ)/2) about the mean direction μ.
+SPREADINGS = ("none", "cos2s")
 
 __all__ = [
     "G",
     "KNOT",
     "OMEGA_MAX",
     "BREAKING_STEEPNESS",
+    "DISCRETISATIONS",
+    "SPREADINGS",
     "SteepSeaWarning",
     "WaveComponents",
     "check_sea_steepness",
@@ -69,6 +103,9 @@ __all__ = [
     "significant_steepness",
     "crest_trough",
     "draw_components",
+    "draw_sea",
+    "spreading_function",
+    "spreading_quantile",
     "encounter_frequency",
     "issc",
     "jonswap",
@@ -339,6 +376,10 @@ class WaveComponents:
     bands : (N+1,) band edges, rad/s.
     hs : float, the nominal significant wave height the amplitudes are scaled to, m.
     m0_fraction : fraction of the spectrum's variance between the cut-offs.
+    direction : (N,) rad or None: each component's direction of propagation relative to the
+        mean direction μ (short-crested seas; None: long-crested, every component along μ).
+    discretisation : "valc106" | "equal_energy" | "fine" (module docstring). ``domega`` is the
+        array of band widths for "equal_energy".
     """
 
     omega: np.ndarray
@@ -351,6 +392,8 @@ class WaveComponents:
     seed: int | None = None
     m0_fraction: float = 1.0
     meta: dict = field(default_factory=dict, compare=False)
+    direction: np.ndarray | None = None
+    discretisation: str = "valc106"
 
     @property
     def n(self) -> int:
@@ -376,16 +419,24 @@ class WaveComponents:
         hs = require_positive("hs", hs)
         return replace(self, amp=self.amp * (hs / self.hs), hs=hs)
 
+    def headings(self, heading_rad: float):
+        """Direction of propagation of each component (rad, relative to +x) about the mean
+        direction ``heading_rad``: the scalar itself for a long-crested sea, else an (N,) array."""
+        if self.direction is None:
+            return heading_rad
+        return heading_rad + self.direction
+
     def encounter(self, speed_mps: float, heading_rad: float) -> np.ndarray:
-        """Encounter frequencies ω_e (eq. 2), rad/s."""
-        return encounter_frequency(self.omega, speed_mps, heading_rad)
+        """Encounter frequencies ω_e (eq. 2), rad/s, each at its component's direction."""
+        return encounter_frequency(self.omega, speed_mps, self.headings(heading_rad))
 
 
 def draw_components(spectrum="jonswap", hs: float = 4.0, t0: float | None = 8.0, n: int = 20,
                     seed: int | None = None, omega_max: float = OMEGA_MAX, omega_min: float | None = None,
                     rng: np.random.Generator | None = None, gamma: float = 3.3, tail: float = 1e-3,
-                    t1: float | None = None) -> WaveComponents:
-    """Draw N random wave components exactly as VALC106 §3.1.
+                    t1: float | None = None, discretisation: str = "valc106", spreading: str = "none",
+                    spreading_s: float = 10.0) -> WaveComponents:
+    """Draw N random wave components exactly as VALC106 §3.1 (or another discretisation).
 
     Parameters
     ----------
@@ -397,9 +448,16 @@ def draw_components(spectrum="jonswap", hs: float = 4.0, t0: float | None = 8.0,
     seed, rng : ``numpy.random.default_rng(seed)`` is used unless ``rng`` is given.
     omega_max : upper cut-off, rad/s (VALC106: 1.72).
     omega_min : lower cut-off, rad/s; default: the spectrum holds ``tail`` of its variance below it.
+    discretisation : "valc106" (default, §3.1) | "equal_energy" | "fine" (module docstring).
+    spreading : "none" (long-crested, VALC106) | "cos2s": a direction per component drawn from
+        D(Δθ) = C(s) cos^{2s}(Δθ/2) about the mean direction (module docstring), ``spreading_s`` = s.
 
-    The uniform draws are made in a fixed order (first N frequency offsets, then N phases),
-    independent of Hs, so the same seed gives the same frequencies and phases for every Hs.
+    The uniform draws are made in a fixed order (first N frequency offsets, then N phases, then,
+    with spreading, N direction offsets and one permutation of the direction strata),
+    independent of Hs, so the same seed gives the same frequencies and phases for every Hs, and
+    the default (``"valc106"``, no spreading) the same bytes as before these options existed.
+    "fine" draws (and ignores) the frequency offsets too, so its phases are those of the other
+    discretisations at the same seed.
     """
     hs = require_positive("hs", hs)
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
@@ -423,21 +481,91 @@ def draw_components(spectrum="jonswap", hs: float = 4.0, t0: float | None = 8.0,
         raise VisorInputError(
             f"omega_min ({omega_min:.3f} rad/s) must be below omega_max ({omega_max:.3f} rad/s); "
             "the spectrum peak may lie above the upper cut-off")
+    if discretisation not in DISCRETISATIONS:
+        raise VisorInputError(f"discretisation must be one of {', '.join(DISCRETISATIONS)}, got {discretisation!r}")
+    if spreading not in SPREADINGS:
+        raise VisorInputError(f"spreading must be one of {', '.join(SPREADINGS)}, got {spreading!r}")
+    if spreading != "none":
+        spreading_s = require_positive("spreading_s", spreading_s)
     if rng is None:
         rng = np.random.default_rng(seed)
     bands = np.linspace(omega_min, omega_max, n + 1)
     dw = (omega_max - omega_min) / n
     u = rng.uniform(0.0, 1.0, size=n)
     phase = rng.uniform(0.0, 2.0 * np.pi, size=n)
-    omega = bands[:-1] + u * dw
-    amp = np.sqrt(2.0 * S(omega) * dw)
+    if discretisation == "valc106":
+        omega = bands[:-1] + u * dw
+        amp = np.sqrt(2.0 * S(omega) * dw)
+    elif discretisation == "fine":
+        omega = 0.5 * (bands[:-1] + bands[1:])
+        amp = np.sqrt(2.0 * S(omega) * dw)
+    else:   # equal_energy: the inverse of the cumulative variance between the cut-offs
+        w_f = np.linspace(omega_min, omega_max, max(200001, 200 * n + 1))
+        cum = integrate.cumulative_trapezoid(S(w_f), w_f, initial=0.0)
+        if cum[-1] <= 0:
+            raise VisorInputError("spectrum has no energy between the cut-offs")
+        bands = np.interp(np.arange(n + 1) / n * cum[-1], cum, w_f)
+        bands[0], bands[-1] = omega_min, omega_max
+        omega = np.interp((np.arange(n) + u) / n * cum[-1], cum, w_f)
+        amp = np.full(n, np.sqrt(2.0 * cum[-1] / n))
+        dw = np.diff(bands)
+    direction = None
+    if spreading != "none":
+        v = rng.uniform(0.0, 1.0, size=n)
+        strata = rng.permutation(n)
+        direction = spreading_quantile((strata + v) / n, spreading_s)
     m0 = spectral_moment(S, 0, 1e-3, max(20.0, 4 * omega_max))
     w_in = np.linspace(omega_min, omega_max, 20001)
     frac = float(integrate.trapezoid(S(w_in), w_in) / m0) if m0 > 0 else 0.0
     return WaveComponents(omega=omega, amp=amp, phase=phase, domega=dw, bands=bands, hs=hs,
                           spectrum_name=name, seed=seed, m0_fraction=frac,
                           meta={"t0": t0, "omega_min": omega_min, "omega_max": omega_max, "tail": tail,
-                                "gamma": gamma if name == "jonswap" else None})
+                                "gamma": gamma if name == "jonswap" else None,
+                                "spreading": spreading, "spreading_s": spreading_s if spreading != "none" else None},
+                          direction=direction, discretisation=discretisation)
+
+
+def draw_sea(sea, seed: int) -> WaveComponents:
+    """The components of a scenario's ``[sea]`` (:class:`visor_mj.scenario.SeaConfig`) for one seed.
+
+    The one place that maps the scenario keys (spectrum, hs, t0, components, omega_max, gamma,
+    discretisation, spreading, spreading_s) to :func:`draw_components`, so that the simulation,
+    the video and the campaign's diagnostics draw the same sea."""
+    return draw_components(sea.spectrum.lower(), hs=sea.hs, t0=sea.t0, n=sea.components, seed=seed,
+                           omega_max=sea.omega_max, gamma=sea.gamma,
+                           discretisation=getattr(sea, "discretisation", "valc106"),
+                           spreading=getattr(sea, "spreading", "none"),
+                           spreading_s=getattr(sea, "spreading_s", 10.0))
+
+
+# --------------------------------------------------------------------------------------------
+# Directional spreading
+# --------------------------------------------------------------------------------------------
+def _spreading_norm(s: float) -> float:
+    """C(s) = Γ(s + 1)/(2 √π Γ(s + ½)), so that ∫_{−π}^{π} C cos^{2s}(Δθ/2) dΔθ = 1."""
+    from scipy.special import gammaln
+    return float(np.exp(gammaln(s + 1.0) - gammaln(s + 0.5)) / (2.0 * np.sqrt(np.pi)))
+
+
+def spreading_function(dtheta, s: float):
+    """Directional spreading D(Δθ) = C(s) cos^{2s}(Δθ/2), 1/rad, on −π < Δθ <= π (integral 1)."""
+    s = require_positive("spreading_s", s)
+    d = np.asarray(dtheta, dtype=float)
+    return _spreading_norm(s) * np.abs(np.cos(0.5 * d)) ** (2.0 * s)
+
+
+@lru_cache(maxsize=16)
+def _spreading_cdf(s: float):
+    th = np.linspace(-np.pi, np.pi, 200001)
+    cum = integrate.cumulative_trapezoid(spreading_function(th, s), th, initial=0.0)
+    cum /= cum[-1]
+    return th, cum
+
+
+def spreading_quantile(q, s: float):
+    """Δθ (rad) with ∫_{−π}^{Δθ} D = q: the inverse of the cumulative spreading function."""
+    th, cum = _spreading_cdf(float(require_positive("spreading_s", s)))
+    return np.interp(np.asarray(q, dtype=float), cum, th)
 
 
 # --------------------------------------------------------------------------------------------
@@ -445,7 +573,8 @@ def draw_components(spectrum="jonswap", hs: float = 4.0, t0: float | None = 8.0,
 # --------------------------------------------------------------------------------------------
 def _point_phasor(comps: WaveComponents, x, y, heading_rad):
     k = comps.k
-    return comps.complex_amplitude * np.exp(1j * k * (x * np.cos(heading_rad) + y * np.sin(heading_rad)))
+    mu = comps.headings(heading_rad)
+    return comps.complex_amplitude * np.exp(1j * k * (x * np.cos(mu) + y * np.sin(mu)))
 
 
 def _direct(coeff: np.ndarray, omega_e: np.ndarray, t: np.ndarray, chunk: int = 8192):
@@ -487,6 +616,12 @@ def response_kinematics(comps: WaveComponents, transfer, t, speed_mps: float, he
     return _direct(r * comps.complex_amplitude, we, t)
 
 
+#: Largest phasor table of :func:`synthesize` (samples × components, per cos/sin half): 2^22
+#: entries, 32 MB. Up to it a chunk is one product (N = 20 at the simulator's 16384-sample
+#: chunks: 0.33 M); beyond it (many components) the chunk is done in sub-blocks.
+_BASIS_MAX = 1 << 22
+
+
 def iter_chunks(n_samples: int, chunk: int) -> Iterator[tuple[int, int]]:
     """(start, stop) index pairs covering range(n_samples) in chunks of at most ``chunk``."""
     for s in range(0, int(n_samples), int(chunk)):
@@ -522,10 +657,25 @@ def synthesize(omega_e, coeffs: Mapping[str, np.ndarray], dt: float, n: int, t0:
         raise VisorInputError("each channel needs one complex amplitude per component")
     D = np.concatenate([C, (-1j * w)[:, None] * C, (-(w**2))[:, None] * C], axis=1)  # (N, 3M)
     m_chunk = int(min(chunk, max(int(n), 1)))
+    M = len(names)
+    if w.size * m_chunk > _BASIS_MAX:
+        # many components: the same product over sub-blocks of a table of at most _BASIS_MAX
+        # entries per half (bounded memory at any N; the yielded chunks are unchanged)
+        m_sub = max(1, _BASIS_MAX // w.size)
+        arg = np.outer(np.arange(m_sub) * dt, w)
+        basis = np.concatenate([np.cos(arg), np.sin(arg)], axis=1)
+        tau = np.arange(m_chunk) * dt
+        for s, e in iter_chunks(int(n), m_chunk):
+            out = np.empty((e - s, 3 * M))
+            for b, b2 in iter_chunks(e - s, m_sub):
+                Dj = np.exp(-1j * w * (t0 + (s + b) * dt))[:, None] * D
+                out[b:b2] = basis[: b2 - b] @ np.concatenate([Dj.real, Dj.imag], axis=0)
+            t = t0 + s * dt + tau[: e - s]
+            yield t, {name: (out[:, i], out[:, M + i], out[:, 2 * M + i]) for i, name in enumerate(names)}
+        return
     tau = np.arange(m_chunk) * dt
     arg = np.outer(tau, w)
     basis = np.concatenate([np.cos(arg), np.sin(arg)], axis=1)  # (m, 2N): Re[(c - i s)(a + i b)] = c a + s b
-    M = len(names)
     for s, e in iter_chunks(int(n), m_chunk):
         ts = t0 + s * dt
         Dj = np.exp(-1j * w * ts)[:, None] * D
