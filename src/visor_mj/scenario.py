@@ -10,6 +10,10 @@ Schema (all keys optional; defaults = the VALC106 base case, :func:`default_scen
     components = 20           # VALC106 §3.1
     seeds = [11, 12, 13, 14, 15, 16]   # one base seed per run, shared across Hs
     omega_max = 1.72          # rad/s, VALC106 §3.1
+    discretisation = "valc106"  # "valc106" (random frequency per equal band) | "equal_energy" | "fine"
+    order = 1                 # 1: linear (VALC106) | 2: + bound second-order waves (Longuet-Higgins 1963)
+    spreading = "none"        # "none" (long-crested, VALC106) | "cos2s": cos^2s((theta - mu)/2)
+    spreading_s = 10.0        # s of "cos2s"
     [ship]
     speed_kn = 15.0
     heading_deg = 180.0       # 180 head seas, 150 bow seas
@@ -88,6 +92,13 @@ class SeaConfig:
     seeds: tuple[int, ...] = (11, 12, 13, 14, 15, 16)
     omega_max: float = 1.72
     gamma: float = 3.3
+    #: "valc106" | "equal_energy" | "fine" (:mod:`visor_mj.seastate`)
+    discretisation: str = "valc106"
+    #: 1 (linear) | 2 (with the bound sum- and difference-frequency waves, :mod:`visor_mj.second_order`)
+    order: int = 1
+    #: "none" (long-crested) | "cos2s" (a direction per component, :func:`visor_mj.seastate.spreading_function`)
+    spreading: str = "none"
+    spreading_s: float = 10.0
 
 
 @dataclass(frozen=True)
@@ -141,12 +152,18 @@ PRESETS: dict[str, dict[str, dict]] = {
     "physical": {
         # the visor as part of the wetted bow, impact on water entry only, the incident wave once
         "visor": {"load_model": "bow", "impact": "entry", "froude_krylov": "consistent"},
+        # long-crested (as the model tests), bound second-order waves, components converged in N
+        # (scripts/components_convergence.py), equal-energy bands (Σa²/2 = m0 for every seed)
+        "sea": {"components": 200, "order": 2, "discretisation": "equal_energy"},
     },
 }
 
 #: The allowed values of the scenario's choice keys, (section, key) -> values (the first is the default).
 CHOICES: dict[tuple[str, str], tuple[str, ...]] = {
     ("sea", "spectrum"): ("jonswap", "issc"),
+    ("sea", "discretisation"): ("valc106", "equal_energy", "fine"),
+    ("sea", "order"): (1, 2),
+    ("sea", "spreading"): ("none", "cos2s"),
     ("ship", "strip_formulation"): ("stf", "ordinary"),
     ("ship", "sections"): ("lewis", "closefit"),
     ("run", "method"): ("fast", "exact"),
@@ -301,6 +318,14 @@ def _validate(sc: Scenario) -> Scenario:
     require_positive("sea.gamma", s.gamma)
     if isinstance(s.components, bool) or not isinstance(s.components, int) or s.components < 1:
         raise VisorInputError(f"sea.components must be an integer >= 1, got {s.components!r}")
+    if isinstance(s.order, bool) or not isinstance(s.order, int):
+        raise VisorInputError(f"sea.order must be 1 or 2, got {s.order!r}")
+    require_positive("sea.spreading_s", s.spreading_s)
+    from .second_order import DIRECT_MAX
+    if s.order == 2 and s.spreading != "none" and s.components > DIRECT_MAX:
+        raise VisorInputError(f"sea.order = 2 with sea.spreading = {s.spreading!r} takes at most "
+                              f"{DIRECT_MAX} components (full Sharma-Dean kernel, N^2 a "
+                              f"sample), got {s.components}")
     sh = sc.ship
     require_positive("ship.speed_kn", sh.speed_kn, allow_zero=True)
     require_heading("ship.heading_deg", sh.heading_deg)
@@ -320,6 +345,8 @@ def _validate(sc: Scenario) -> Scenario:
     from .seastate import check_sea_steepness, check_time_step, encounter_frequency, max_encounter_frequency
     check_sea_steepness(s.hs, s.t0, "sea")
     check_time_step(r.dt, max_encounter_frequency(s.omega_max, sc.speed_mps, sc.heading_rad), "run.dt")
+    if s.spreading != "none":   # some components meet the ship head on
+        check_time_step(r.dt, max_encounter_frequency(s.omega_max, sc.speed_mps, math.pi), "run.dt")
     we_p = abs(float(encounter_frequency(2.0 * math.pi / s.t0, sc.speed_mps, sc.heading_rad)))
     if we_p > 0 and r.hours * 3600.0 < MIN_RUN_ENCOUNTERS * 2.0 * math.pi / we_p:
         t_min = MIN_RUN_ENCOUNTERS * 2.0 * math.pi / we_p

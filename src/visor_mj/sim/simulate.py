@@ -328,14 +328,80 @@ class Simulator:
 
     # ------------------------------------------------------------------ waves and motions
     def components(self, run: int = 0, n: int | None = None):
+        """The wave components of run ``run`` (seed ``sea.seeds[run]``): ``[sea]`` spectrum,
+        discretisation and spreading (:func:`visor_mj.seastate.draw_components`); ``n`` overrides
+        the number of components."""
         from ..seastate import draw_components
         s = self.sc.sea
         return draw_components(s.spectrum.lower(), hs=s.hs, t0=s.t0, n=n or s.components, seed=self.sc.seed(run),
-                               omega_max=s.omega_max, gamma=s.gamma)
+                               omega_max=s.omega_max, gamma=s.gamma,
+                               discretisation=getattr(s, "discretisation", "valc106"),
+                               spreading=getattr(s, "spreading", "none"),
+                               spreading_s=getattr(s, "spreading_s", 10.0))
 
-    def _transfer(self, omega):
-        if self.transfer is not None:
+    def _transfer(self, omega, heading=None):
+        """Heave (m/m) and pitch (rad/m) RAOs at the wave frequencies ``omega``.
+
+        ``heading``: None (the scenario's heading μ, one call of :func:`visor_mj.strip.raos`), or
+        one direction per component (short-crested seas): the components are grouped by
+        distinct heading, one ``raos`` call per group. The results are cached per Simulator by
+        (heading, ω), so the deterministic frequencies of ``discretisation = "fine"`` are computed
+        once for all runs. A user ``transfer`` callable takes ``(omega)`` for the scenario's
+        heading and must take ``(omega, heading_rad)`` for a short-crested sea."""
+        omega = np.asarray(omega, dtype=float)
+        if heading is None and self.transfer is not None:
             return self.transfer(omega)
+        if heading is None:
+            cache = self._rao_cache()
+            hit = [cache.get((self.mu, float(w))) for w in omega]
+            if all(h is not None for h in hit) and omega.size:
+                return np.array([h[0] for h in hit]), np.array([h[1] for h in hit])
+            r3, r5 = self._transfer_at(omega, self.mu)
+            self._rao_store(omega, np.full(omega.shape, self.mu), r3, r5)
+            return r3, r5
+        heading = np.broadcast_to(np.asarray(heading, dtype=float), omega.shape)
+        if self.transfer is not None:
+            self._raos = {}     # user transfer functions are not cached
+        r3 = np.empty(omega.shape, complex)
+        r5 = np.empty(omega.shape, complex)
+        cache = self._rao_cache()
+        todo = np.ones(omega.shape, bool)
+        for i, (w, h) in enumerate(zip(omega, heading)):
+            got = cache.get((float(h), float(w)))
+            if got is not None:
+                r3[i], r5[i] = got
+                todo[i] = False
+        for h in np.unique(heading[todo]):
+            sel = np.flatnonzero(todo & (heading == h))
+            a3, a5 = self._transfer_at(omega[sel], float(h))
+            r3[sel], r5[sel] = a3, a5
+            self._rao_store(omega[sel], heading[sel], a3, a5)
+        return r3, r5
+
+    def _rao_cache(self) -> dict:
+        c = getattr(self, "_raos", None)
+        if c is None or len(c) > 200000:
+            c = self._raos = {}
+        return c
+
+    def _rao_store(self, omega, heading, r3, r5):
+        c = self._rao_cache()
+        for w, h, a, b in zip(np.ravel(omega), np.ravel(heading), np.ravel(r3), np.ravel(r5)):
+            c[(float(h), float(w))] = (complex(a), complex(b))
+
+    def _transfer_at(self, omega, heading):
+        """The RAOs at one heading (strip theory, or the user's ``transfer``)."""
+        if self.transfer is not None:
+            if heading == self.mu:
+                return self.transfer(omega)
+            import inspect
+            try:
+                two = len(inspect.signature(self.transfer).parameters) >= 2
+            except (TypeError, ValueError):
+                two = True
+            if not two:
+                raise VisorInputError("a short-crested sea needs a transfer callable of (omega, heading_rad)")
+            return self.transfer(omega, heading)
         from ..hull import load_offsets
         from ..paths import ESTONIA_DIR
         from ..strip import raos
@@ -346,30 +412,61 @@ class Simulator:
             sh = self.sc.ship          # the section maps once per Simulator (close-fit takes ~1 s)
             self._sections = section_data(self._hull, warn=False, lcg=hydrostatics(self._hull).lcg_m,
                                           sections=sh.sections)
-        r = raos(self._hull, omega, self.speed, self.mu, warn=False, sections=self._sections,
+        r = raos(self._hull, omega, self.speed, heading, warn=False, sections=self._sections,
                  formulation=self.sc.ship.strip_formulation, unified=self.sc.ship.unified)
         return r.heave, r.pitch
 
     def coefficients(self, comps):
-        """(ω_e, {eta, heave, pitch}) complex amplitudes at t = 0 for :func:`visor_mj.seastate.synthesize`."""
+        """(ω_e, {eta, heave, pitch}) complex amplitudes at t = 0 for :func:`visor_mj.seastate.synthesize`.
+
+        Short-crested seas (``comps.direction``): each component at its own direction θ_i: its
+        encounter frequency, its phase at the visor, its RAOs (:meth:`_transfer` per heading) and
+        the x-component of its orbital velocity (ω cos θ_i η). ``sea.order = 2``: the returned
+        dict carries ``second_order``, the bound waves at the visor
+        (:class:`visor_mj.second_order.SecondOrderPoint`) that :meth:`kinematics` adds to η; the
+        heave, pitch and orbital velocity stay first order."""
         from ..seastate import encounter_frequency
         A = comps.complex_amplitude
         k = comps.omega**2 / G
-        we = encounter_frequency(comps.omega, self.speed, self.mu)
-        r3, r5 = self._transfer(comps.omega)
         xb = L.X_B
-        coeffs = {"eta": A * np.exp(1j * k * xb * math.cos(self.mu)), "heave": np.asarray(r3) * A,
-                  "pitch": np.asarray(r5) * A}
+        spread = getattr(comps, "direction", None) is not None
+        if not spread:
+            we = encounter_frequency(comps.omega, self.speed, self.mu)
+            r3, r5 = self._transfer(comps.omega)
+            eta = A * np.exp(1j * k * xb * math.cos(self.mu))
+            theta = None
+        else:
+            theta = self.mu + np.asarray(comps.direction, dtype=float)
+            we = encounter_frequency(comps.omega, self.speed, theta)
+            r3, r5 = self._transfer(comps.omega, theta)
+            eta = A * np.exp(1j * k * xb * np.cos(theta))
+        coeffs = {"eta": eta, "heave": np.asarray(r3) * A, "pitch": np.asarray(r5) * A}
         if self.flow is not None and self.sc.visor.orbital_flow:
             from ..bowload import flow_coefficients
-            coeffs.update(flow_coefficients(coeffs["eta"], comps.omega, self.mu))
+            if not spread:
+                coeffs.update(flow_coefficients(coeffs["eta"], comps.omega, self.mu))
+            else:
+                fl = flow_coefficients(coeffs["eta"], comps.omega, 0.0)   # u along each direction
+                fl["u_x"] = fl["u_x"] * np.cos(theta)
+                coeffs.update(fl)
+        if int(getattr(self.sc.sea, "order", 1)) == 2:
+            from ..second_order import Coefficients, SecondOrderPoint
+            coeffs = Coefficients(coeffs, second_order=SecondOrderPoint(eta, we, k, theta))
         return we, coeffs
 
     def kinematics(self, we, coeffs, t0: float, n: int, chunk: int | None = None):
+        """Kinematics chunks on t = t0 + j·dt: the linear channels of ``coeffs`` by
+        :func:`visor_mj.seastate.synthesize`, plus (``sea.order = 2``) the second-order
+        elevation triple of ``coeffs.second_order`` added to η at the visor."""
         from ..seastate import synthesize
+        so = getattr(coeffs, "second_order", None)
         for t, ch in synthesize(we, coeffs, self.dt, n, t0=t0, chunk=chunk or self.chunk_n):
             flow = (ch["u_x"][0], ch["w"][0]) if "u_x" in ch else None
-            yield Kinematics(t, ch["eta"], ch["heave"], ch["pitch"], flow)
+            eta = ch["eta"]
+            if so is not None and t.size:
+                e2 = so.evaluate(float(t[0]), t.size, self.dt)
+                eta = (eta[0] + e2[0], eta[1] + e2[1], eta[2] + e2[2])
+            yield Kinematics(t, eta, ch["heave"], ch["pitch"], flow)
 
     # ------------------------------------------------------------------ loads
     def loads(self, kin: Kinematics, theta=None, theta_t=None):
