@@ -31,7 +31,12 @@ forms the phasors exp(−iω_e t) as exp(−iω_e t_chunk) · exp(−iω_e τ) w
 plus writing 3M doubles. There is no transcendental function per sample. ``scripts/bench_sea.py``
 measures it against the direct cosine sum. Memory is bounded by the chunk size; the default chunk
 (4096 samples) keeps the phasor table (4096 × 2N doubles) in cache, which matters more than the
-arithmetic: the product is bound by reading that table (16·N bytes per sample).
+arithmetic: the product is bound by reading that table (16·N bytes per sample). Many
+components (N × chunk > ``_BASIS_MAX``, e.g. N = 1000 at the simulator's 16384-sample chunks)
+are done in sub-blocks of a table of ``_BASIS_SUB`` entries (4 MB, kept in cache), so the cost
+stays 6·N·M per sample at any N (``scripts/bench_second_order.py``: about 5 µs a sample at
+N = 1000 on the loaded 2-core development machine) and memory bounded; smaller N keep the
+single product, bit for bit.
 
 Discretisations
 ---------------
@@ -54,7 +59,8 @@ D(Δθ) = C(s) cos^{2s}(Δθ/2), C(s) = Γ(s + 1)/(2 √π Γ(s + ½)) (Longuet-
 Smith 1963, "Observations of the directional spectrum of sea waves using the motions of a
 floating buoy", Ocean Wave Spectra, Prentice-Hall, 111-136), on −π < Δθ <= π. Each frequency
 component keeps its amplitude and gets one direction (the single-summation method, which keeps
-the record ergodic: Jefferys 1987, "Simulation of wave power devices", Applied Ocean Research 6),
+the record ergodic: Jefferys 1987, "Directional seas should be ergodic", Applied Ocean Research
+9(4), 186-191),
 drawn stratified: the N components take the N equal-probability strata of D in a random order,
 each at a uniform position within its stratum. The frequencies and phases are those of the
 long-crested sea of the same seed (the direction draws come after them), so the 1-D spectrum of
@@ -620,6 +626,8 @@ def response_kinematics(comps: WaveComponents, transfer, t, speed_mps: float, he
 #: entries, 32 MB. Up to it a chunk is one product (N = 20 at the simulator's 16384-sample
 #: chunks: 0.33 M); beyond it (many components) the chunk is done in sub-blocks.
 _BASIS_MAX = 1 << 22
+#: Entries of the sub-block table beyond it (2^18: 4 MB, which stays in cache from chunk to chunk).
+_BASIS_SUB = 1 << 18
 
 
 def iter_chunks(n_samples: int, chunk: int) -> Iterator[tuple[int, int]]:
@@ -661,7 +669,7 @@ def synthesize(omega_e, coeffs: Mapping[str, np.ndarray], dt: float, n: int, t0:
     if w.size * m_chunk > _BASIS_MAX:
         # many components: the same product over sub-blocks of a table of at most _BASIS_MAX
         # entries per half (bounded memory at any N; the yielded chunks are unchanged)
-        m_sub = max(1, _BASIS_MAX // w.size)
+        m_sub = max(16, _BASIS_SUB // w.size)
         arg = np.outer(np.arange(m_sub) * dt, w)
         basis = np.concatenate([np.cos(arg), np.sin(arg)], axis=1)
         tau = np.arange(m_chunk) * dt
