@@ -344,27 +344,58 @@ class Simulator:
 
         ``heading``: None (the scenario's heading μ, one call of :func:`visor_mj.strip.raos`), or
         one direction per component (short-crested seas): the components are grouped by
-        distinct heading, one ``raos`` call per group. The results are cached per Simulator by
-        (heading, ω), so the deterministic frequencies of ``discretisation = "fine"`` are computed
-        once for all runs. A user ``transfer`` callable takes ``(omega)`` for the scenario's
-        heading and must take ``(omega, heading_rad)`` for a short-crested sea."""
+        distinct heading, one ``raos`` call per group. Strip-theory results are cached per
+        Simulator by (heading, ω), so the deterministic frequencies of ``discretisation =
+        "fine"`` are computed once for all runs. A user ``transfer`` callable takes ``(omega)``
+        for the scenario's heading and must take ``(omega, heading_rad)`` for a short-crested sea
+        (not cached)."""
         omega = np.asarray(omega, dtype=float)
         if heading is None and self.transfer is not None:
             return self.transfer(omega)
+
+        def at(w, h):
+            if self.transfer is not None:
+                import inspect
+                try:
+                    two = len(inspect.signature(self.transfer).parameters) >= 2
+                except (TypeError, ValueError):
+                    two = True
+                if not two:
+                    raise VisorInputError("a short-crested sea needs a transfer callable of (omega, heading_rad)")
+                return self.transfer(w, h)
+            from ..hull import load_offsets
+            from ..paths import ESTONIA_DIR
+            from ..strip import raos
+            if getattr(self, "_hull", None) is None:
+                from ..hull import hydrostatics
+                from ..strip import section_data
+                self._hull = load_offsets(ESTONIA_DIR / "estonia.toml")
+                sh = self.sc.ship          # the section maps once per Simulator (close-fit takes ~1 s)
+                self._sections = section_data(self._hull, warn=False, lcg=hydrostatics(self._hull).lcg_m,
+                                              sections=sh.sections)
+            r = raos(self._hull, w, self.speed, h, warn=False, sections=self._sections,
+                     formulation=self.sc.ship.strip_formulation, unified=self.sc.ship.unified)
+            return r.heave, r.pitch
+
+        cache = getattr(self, "_raos", None)
+        if cache is None or len(cache) > 200000 or self.transfer is not None:
+            cache = self._raos = {}
+
+        def store(w, h, a3, a5):
+            if self.transfer is None:
+                for wi, hi, x, y in zip(np.ravel(w), np.ravel(h), np.ravel(a3), np.ravel(a5)):
+                    cache[(float(hi), float(wi))] = (complex(x), complex(y))
+
         if heading is None:
-            cache = self._rao_cache()
             hit = [cache.get((self.mu, float(w))) for w in omega]
-            if all(h is not None for h in hit) and omega.size:
+            if omega.size and all(h is not None for h in hit):
                 return np.array([h[0] for h in hit]), np.array([h[1] for h in hit])
-            r3, r5 = self._transfer_at(omega, self.mu)
-            self._rao_store(omega, np.full(omega.shape, self.mu), r3, r5)
+            r3, r5 = at(omega, self.mu)
+            store(omega, np.full(omega.shape, self.mu), r3, r5)
             return r3, r5
         heading = np.broadcast_to(np.asarray(heading, dtype=float), omega.shape)
-        if self.transfer is not None:
-            self._raos = {}     # user transfer functions are not cached
         r3 = np.empty(omega.shape, complex)
         r5 = np.empty(omega.shape, complex)
-        cache = self._rao_cache()
         todo = np.ones(omega.shape, bool)
         for i, (w, h) in enumerate(zip(omega, heading)):
             got = cache.get((float(h), float(w)))
@@ -373,48 +404,10 @@ class Simulator:
                 todo[i] = False
         for h in np.unique(heading[todo]):
             sel = np.flatnonzero(todo & (heading == h))
-            a3, a5 = self._transfer_at(omega[sel], float(h))
+            a3, a5 = at(omega[sel], float(h))
             r3[sel], r5[sel] = a3, a5
-            self._rao_store(omega[sel], heading[sel], a3, a5)
+            store(omega[sel], heading[sel], a3, a5)
         return r3, r5
-
-    def _rao_cache(self) -> dict:
-        c = getattr(self, "_raos", None)
-        if c is None or len(c) > 200000:
-            c = self._raos = {}
-        return c
-
-    def _rao_store(self, omega, heading, r3, r5):
-        c = self._rao_cache()
-        for w, h, a, b in zip(np.ravel(omega), np.ravel(heading), np.ravel(r3), np.ravel(r5)):
-            c[(float(h), float(w))] = (complex(a), complex(b))
-
-    def _transfer_at(self, omega, heading):
-        """The RAOs at one heading (strip theory, or the user's ``transfer``)."""
-        if self.transfer is not None:
-            if heading == self.mu:
-                return self.transfer(omega)
-            import inspect
-            try:
-                two = len(inspect.signature(self.transfer).parameters) >= 2
-            except (TypeError, ValueError):
-                two = True
-            if not two:
-                raise VisorInputError("a short-crested sea needs a transfer callable of (omega, heading_rad)")
-            return self.transfer(omega, heading)
-        from ..hull import load_offsets
-        from ..paths import ESTONIA_DIR
-        from ..strip import raos
-        if getattr(self, "_hull", None) is None:
-            from ..hull import hydrostatics
-            from ..strip import section_data
-            self._hull = load_offsets(ESTONIA_DIR / "estonia.toml")
-            sh = self.sc.ship          # the section maps once per Simulator (close-fit takes ~1 s)
-            self._sections = section_data(self._hull, warn=False, lcg=hydrostatics(self._hull).lcg_m,
-                                          sections=sh.sections)
-        r = raos(self._hull, omega, self.speed, heading, warn=False, sections=self._sections,
-                 formulation=self.sc.ship.strip_formulation, unified=self.sc.ship.unified)
-        return r.heave, r.pitch
 
     def coefficients(self, comps):
         """(ω_e, {eta, heave, pitch}) complex amplitudes at t = 0 for :func:`visor_mj.seastate.synthesize`.
