@@ -152,9 +152,10 @@ PRESETS: dict[str, dict[str, dict]] = {
     "physical": {
         # the visor as part of the wetted bow, impact on water entry only, the incident wave once
         "visor": {"load_model": "bow", "impact": "entry", "froude_krylov": "consistent"},
-        # long-crested (as the model tests), bound second-order waves, components converged in N
-        # (scripts/components_convergence.py), equal-energy bands (Σa²/2 = m0 for every seed)
-        "sea": {"components": 200, "order": 2, "discretisation": "equal_energy"},
+        # long-crested (as the model tests), bound second-order waves, N = 200 components in
+        # VALC106's equal bands: the base case's 1e-4 F_Z within 1 % of N = 500
+        # (scripts/components_convergence.py; equal-energy bands converge slower: -7 % at 200)
+        "sea": {"components": 200, "order": 2, "discretisation": "valc106"},
     },
 }
 

@@ -317,7 +317,10 @@ def forristall_parameters(hs: float, t1: float, depth: float | None = None,
     * long-crested (2-D): α = 0.3536 + 0.2892 S1 + 0.1060 Ur, β = 2 − 2.1597 S1 + 0.0968 Ur²;
     * short-crested (3-D): α = 0.3536 + 0.2568 S1 + 0.0800 Ur, β = 2 − 1.7912 S1 − 0.5302 Ur + 0.284 Ur².
 
-    At S1 = Ur = 0 both are the Rayleigh law, α = 1/√8, β = 2.
+    At S1 = Ur = 0 both are the Rayleigh law, α = 1/√8, β = 2. The 2-D coefficients are the
+    ones the project's issue quotes and as we know the paper; the 3-D ones are as we recall them
+    (not checked against the paper here; their Ur terms vanish in deep water, where this package
+    works).
     """
     hs = require_positive("hs", hs)
     t1 = require_positive("t1", t1)
