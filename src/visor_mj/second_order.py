@@ -46,8 +46,9 @@ k_i − k_j = Σ_{j<l<=i} Δk_l (Δk_l = k_l − k_{l−1}): with the prefix sum
 Per sample that is one cumulative sum over the components (for the value and each of the two
 time derivatives, d/dt Z_i = −iω_e,i Z_i) and a few weighted sums: O(N), where the direct double
 sum is O(N²). Memory is bounded: samples are evaluated in blocks of ``BLOCK_ENTRIES / N`` (at least 8).
-Measured (``scripts/bench_second_order.py``): about 27 ns × N a sample, so a 36 h record at
-dt = 0.01 s takes about 1 min at N = 200 and 3 min at N = 500 on one core.
+Measured (``scripts/bench_second_order.py``, one core of the 2-core development machine): about
+27 ns × N a sample when it was quiet, 55-60 ns × N while it ran other jobs, so a 36 h record at
+dt = 0.01 s takes 1-2 min at N = 200 and 3-7 min at N = 500.
 
 Short-crested seas have no such factorisation: :class:`SecondOrderPoint` evaluates the full
 kernel as two (m × N)·(N × 2N) matrix products per block of m samples, O(N²) per sample, and
