@@ -153,7 +153,8 @@ PRESETS: dict[str, dict[str, dict]] = {
         # the visor as part of the wetted bow, impact on water entry only, the incident wave once
         "visor": {"load_model": "bow", "impact": "entry", "froude_krylov": "consistent"},
         # long-crested (as the model tests), bound second-order waves, N = 200 components in
-        # VALC106's equal bands: the base case's 1e-4 F_Z within 1 % of N = 500
+        # VALC106's equal bands: the base case's 1e-4 F_Z within 0.2 % (first order) and 2.3 %
+        # (second order, inside the ±6 % sampling band) of N = 1000; N = 20 is 20 % low
         # (scripts/components_convergence.py; equal-energy bands converge slower: -7 % at 200)
         "sea": {"components": 200, "order": 2, "discretisation": "valc106"},
     },
