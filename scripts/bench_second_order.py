@@ -18,8 +18,8 @@ import time
 
 import numpy as np
 
-from visor_mj import second_order as so
 from visor_mj import seastate as ss
+from visor_mj import second_order as so
 
 X_B = 77.14
 

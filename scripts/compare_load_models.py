@@ -114,13 +114,20 @@ def main(argv=None):
     ap.add_argument("--runs", type=int, default=6, help="runs per case (default 6, seeds 11-16)")
     ap.add_argument("--hinge", action="store_true", help="also the hinge-position sensitivity (bow model)")
     ap.add_argument("--json", type=Path, default=None, help="write every number to this JSON file")
+    ap.add_argument("--hinge-scan", action="store_true",
+                    help="also the bow model's base case with the hinge at x = 134.65 .. 140.25 m (the sign change)")
+    ap.add_argument("--only", nargs="+", default=None, metavar="MODEL",
+                    help="only these models (labels as in the tables; default: all)")
     args = ap.parse_args(argv)
     from visor_mj.scenario import default_scenario
 
-    base = default_scenario().with_(run={"hours": args.hours})
+    # the locked statistics, as the campaign cases: locks report their forces and never fail
+    base = default_scenario().with_(run={"hours": args.hours}, visor={"lock_failure": False})
     res = {}
     for case, upd in CASES.items():
         for label, visor in MODELS:
+            if args.only and label not in args.only:
+                continue
             sc = base.with_(name=case, ship=upd["ship"], visor=visor)
             print(f"{case}: {label} ...", file=sys.stderr)
             res[(case, label)] = run_case(sc, args.hours, args.runs)
@@ -165,7 +172,8 @@ def main(argv=None):
             for case, upd in CASES.items():
                 for dx, dz in ((0, 0), (-1, 0), (1, 0), (0, -1), (0, 1)):
                     sc = base.with_(name=case, ship=upd["ship"],
-                                    visor={"load_model": "bow", "attachments": hinge_file(dx, dz, tmp)})
+                                    visor={"load_model": "bow", "attachments": hinge_file(dx, dz, tmp),
+                                           "lock_failure": False})
                     print(f"{case}: hinge {dx:+d}, {dz:+d} ...", file=sys.stderr)
                     r = run_case(sc, args.hours, args.runs)
                     res[(case, f"hinge {dx:+d} {dz:+d}")] = r
@@ -173,6 +181,20 @@ def main(argv=None):
                     print(f"| {case} | x {dx:+d} m, z {dz:+d} m | {lv['opening_moment_kNm'][1]:,.0f} | "
                           f"{lv['lock_atlantic_kN'][1]:,.0f} | {lv['lock_side_port_kN'][1]:,.0f} | "
                           f"{lv['seat_kN'][1]:,.0f} |", flush=True)
+    if args.hinge_scan:
+        print("\n## Hinge station (bow model, base case, hinges at z = 14.3 m)\n")
+        print("| hinge x [m] | opening moment 1e-4 [kNm] | Atlantic lock 1e-4 [kN] | side lock 1e-4 [kN] | "
+              "moment at the 10 largest F_Z [kNm] |")
+        print("|---|---|---|---|---|")
+        with tempfile.TemporaryDirectory() as tmp:
+            for dx in (-5.6, -4.0, -3.0, -2.0, 0.0):
+                sc = base.with_(name="base", visor={"load_model": "bow", "attachments": hinge_file(dx, 0, tmp)})
+                print(f"hinge x {140.25 + dx:.2f} ...", file=sys.stderr)
+                r = run_case(sc, args.hours, args.runs)
+                res[("base 180 deg", f"hinge scan {dx:+g}")] = r
+                lv, mo = r["levels"], np.asarray(r["top10"]["opening_moment_kNm"])
+                print(f"| {140.25 + dx:.2f} | {lv['opening_moment_kNm'][1]:,.0f} | {lv['lock_atlantic_kN'][1]:,.0f} | "
+                      f"{lv['lock_side_port_kN'][1]:,.0f} | {mo.min():,.0f} .. {mo.max():,.0f} |", flush=True)
     if args.json:
         args.json.write_text(json.dumps({f"{c} | {m}": v for (c, m), v in res.items()}, indent=1))
     return 0

@@ -18,7 +18,7 @@ visor_mj.bow_bem). The checks recorded in the provenance:
   at the top levels, infinite frequency;
 - ``strip_check``: 2-D strips (close-fit conformal, Lewis, von Karman plate) against the table's
   infinite-frequency A_z3.
-The hull lines come from scripts/make_estonia_hull.py (shipped_lines()), as for hull.stl.
+The hull lines come from visor_mj.validation.estonia_hull (shipped_lines()), as for hull.stl.
 """
 from __future__ import annotations
 
@@ -30,13 +30,9 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
-
-import make_estonia_hull as M  # noqa: E402
-
-from visor_mj import bow_bem as bb  # noqa: E402
-from visor_mj.paths import ESTONIA_DIR  # noqa: E402
+from visor_mj import bow_bem as bb
+from visor_mj.paths import ESTONIA_DIR
+from visor_mj.validation import estonia_hull as M
 
 CONV_LEVELS = (8.0, 11.0, 14.0)
 CONV_H = (1.2, 0.85, 0.6, 0.45)

@@ -8,19 +8,14 @@ from __future__ import annotations
 
 import json
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from visor_mj import bow_bem as bb
 from visor_mj.paths import ESTONIA_DIR
+from visor_mj.validation import estonia_hull as M
 from visor_mj.visor import VisorGeometry
-
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts"))
-import make_estonia_hull as M  # noqa: E402
 
 TWO_PI = 2.0 * math.pi
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from visor_mj import second_order as so
 from visor_mj import seastate as ss
+from visor_mj import second_order as so
 from visor_mj.errors import VisorInputError
 from visor_mj.scenario import CHOICES, PRESETS, default_scenario, parse_scenario
 
@@ -101,7 +101,8 @@ def test_spreading_function_is_normalised(s):
     val = integrate.quad(lambda d: ss.spreading_function(d, s), -np.pi, np.pi, limit=400)[0]
     assert val == pytest.approx(1.0, rel=1e-8)
     # C(s) = Γ(s+1)/(2√π Γ(s+½))
-    assert ss.spreading_function(0.0, s) == pytest.approx(math.gamma(s + 1) / (2 * math.sqrt(math.pi) * math.gamma(s + 0.5))
+    assert ss.spreading_function(0.0, s) == pytest.approx(
+        math.gamma(s + 1) / (2 * math.sqrt(math.pi) * math.gamma(s + 0.5))
                                                           if s < 100 else ss._spreading_norm(s), rel=1e-10)
     q = np.array([0.1, 0.5, 0.9])
     d = ss.spreading_quantile(q, s)
@@ -199,7 +200,8 @@ def test_short_crested_raos_at_each_heading(sim_short):
         r = raos(sim._hull, c.omega[i:i + 1], sim.speed, float(th[i]), warn=False, sections=sim._sections)
         assert co["heave"][i] == pytest.approx(r.heave[0] * c.complex_amplitude[i], rel=1e-12)
         assert co["pitch"][i] == pytest.approx(r.pitch[0] * c.complex_amplitude[i], rel=1e-12)
-    np.testing.assert_allclose(co["eta"], c.complex_amplitude * np.exp(1j * c.k * __import__("visor_mj").loads.X_B * np.cos(th)))
+    x_b = __import__("visor_mj").loads.X_B
+    np.testing.assert_allclose(co["eta"], c.complex_amplitude * np.exp(1j * c.k * x_b * np.cos(th)))
     # a second call is served from the per-Simulator cache
     import visor_mj.strip as strip
     calls = []

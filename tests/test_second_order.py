@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 from scipy import stats as st
 
-from visor_mj import second_order as so
 from visor_mj import seastate as ss
+from visor_mj import second_order as so
 from visor_mj.errors import VisorInputError
 
 G = ss.G

@@ -32,7 +32,7 @@ An upward heave acceleration sucks the visor down and forward (A_z3 > 0, A_x3 < 
 
 Method
 ------
-The hull (the lines of ``scripts/make_estonia_hull.py``, which build ``hull.stl``; the visor
+The hull (the lines of ``visor_mj.validation.estonia_hull``, which build ``hull.stl``; the visor
 forward of the bulkhead and above z_low is :class:`visor_mj.visor.VisorGeometry` by construction)
 is panelled here with quadrilaterals (:func:`bow_half_mesh`): a station at the bulkhead and
 waterlines at z_low and z_top, so every panel is either visor or not (tagged when built; the tag
@@ -165,7 +165,7 @@ def hull_particulars(folder=None) -> HullParticulars:
 def _check_lines(lines):
     for name in ("half_breadth", "x_aft", "x_fwd", "x_end"):
         if not callable(getattr(lines, name, None)):
-            raise VisorInputError(f"lines must provide {name}(...) (scripts/make_estonia_hull.py EstoniaLines)")
+            raise VisorInputError(f"lines must provide {name}(...) (visor_mj.validation.estonia_hull EstoniaLines)")
     if not hasattr(lines, "v"):
         raise VisorInputError("lines must carry the visor geometry as lines.v (a VisorGeometry)")
 
@@ -199,7 +199,7 @@ def bow_half_mesh(lines, h: float = DEFAULT_H, *, particulars: HullParticulars |
                   h_max_factor: float = 6.0, h_max: float = 2.8):
     """Quadrilateral panels of the port half (y >= 0) of the hull with its visor, hull frame.
 
-    ``lines``: the hull lines (``EstoniaLines`` of scripts/make_estonia_hull.py: half_breadth(x, z),
+    ``lines``: the hull lines (``EstoniaLines`` of visor_mj.validation.estonia_hull: half_breadth(x, z),
     x_aft(z), x_fwd(z), x_end(z), and the visor geometry as ``lines.v``). ``h``: panel size at the
     bow, m; the stations grow aft of the bulkhead by ``grade`` per metre up to ``h_max_factor`` h
     but not beyond ``h_max`` (2.8 m: panel radii below 1/8 of the 22.6 m wavelength at 0.263 Hz).
@@ -752,7 +752,7 @@ def build_bow_tables(lines, out_dir=None, levels=DEFAULT_LEVELS, h: float = DEFA
         "capytaine_version": capytaine.__version__,
         "green_function": "Delhommeau (capytaine default), infinite depth, zero speed",
         "rho_kg_per_m3": float(RHO_SEA), "g_m_per_s2": float(G),
-        "hull": {"lines": "scripts/make_estonia_hull.py EstoniaLines (shipped_lines(): models/estonia/"
+        "hull": {"lines": "visor_mj.validation.estonia_hull EstoniaLines (shipped_lines(): models/estonia/"
                           "hull_provenance.json), the lines behind models/estonia/hull.stl, panelled anew by "
                           "bow_bem.bow_half_mesh (hull.stl stops at the deck, 14.3 m, below the visor top)",
                  "particulars": {k: float(v) for k, v in vars(P).items()},

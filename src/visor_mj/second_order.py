@@ -241,7 +241,7 @@ class Coefficients(dict):
     takes them) that also carry the bound waves at the same point (``second_order``), so that
     every evaluation of the kinematics from these coefficients adds them."""
 
-    def __init__(self, channels, second_order: "SecondOrderPoint | None" = None):
+    def __init__(self, channels, second_order: SecondOrderPoint | None = None):
         super().__init__(channels)
         self.second_order = second_order
 
