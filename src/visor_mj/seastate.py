@@ -74,15 +74,15 @@ linearly with Hs (``WaveComponents.scaled``), as in VALC106 §5.
 """
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
-from typing import Callable, Iterator, Mapping
 
 import numpy as np
-from scipy import integrate, optimize
+from scipy import integrate
 
-from .errors import VisorInputError, require_finite, require_positive
-from .constants import G, KNOT  # noqa: F401
+from .constants import KNOT, G  # noqa: F401
+from .errors import VisorInputError, require_positive
 
 #: VALC106 §3.1 upper cut-off of the wave spectrum, rad/s.
 OMEGA_MAX = 1.72
@@ -150,7 +150,9 @@ def _peak_enhancement(omega: np.ndarray, omega_p: float, gamma: float, sigma_a: 
 @lru_cache(maxsize=64)
 def _jonswap_norm(gamma: float, sigma_a: float, sigma_b: float) -> float:
     """∫ shape·γ^r dω / ∫ shape dω for ω_p = 1 (dimensionless, scale-free)."""
-    f = lambda w: float(_pm_shape(np.array([w]), 1.0)[0] * _peak_enhancement(np.array([w]), 1.0, gamma, sigma_a, sigma_b)[0])
+    def f(w):
+        return float(_pm_shape(np.array([w]), 1.0)[0]
+                     * _peak_enhancement(np.array([w]), 1.0, gamma, sigma_a, sigma_b)[0])
     pts = [0.9, 1.0, 1.1]
     val = integrate.quad(f, 0.05, 1.0, points=pts[:2], limit=200, epsabs=0, epsrel=1e-11)[0]
     val += integrate.quad(f, 1.0, 50.0, points=[1.1, 2.0], limit=400, epsabs=0, epsrel=1e-11)[0]
@@ -420,7 +422,7 @@ class WaveComponents:
         """Σ a_i²/2, the variance of η of these components, m²."""
         return float(np.sum(self.amp**2) / 2.0)
 
-    def scaled(self, hs: float) -> "WaveComponents":
+    def scaled(self, hs: float) -> WaveComponents:
         """The same frequencies and phases with amplitudes scaled to a new Hs (exactly linear)."""
         hs = require_positive("hs", hs)
         return replace(self, amp=self.amp * (hs / self.hs), hs=hs)
@@ -751,7 +753,7 @@ def wave_record_summary(comps: WaveComponents, hours: float, speed_mps: float, h
     if progress:
         from tqdm import tqdm
         bar = tqdm(total=n, unit="sample", unit_scale=True, desc="sea", leave=False)
-    for t, ch in synthesize(we, coeff, dt, n, chunk=200000):
+    for _t, ch in synthesize(we, coeff, dt, n, chunk=200000):
         e = ch["eta"][0]
         s1 += float(e.sum())
         s2 += float(np.dot(e, e))

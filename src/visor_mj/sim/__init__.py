@@ -6,6 +6,6 @@ The only subpackage of visor-mj that imports :mod:`mujoco` (with ``render.py``, 
 - :func:`simulate` (:mod:`.simulate`): one scenario run, ``method="fast"`` or ``"exact"``.
 """
 from .model import ModelInfo, build_model, save_model  # noqa: F401
-from .simulate import RunResult, simulate, Simulator  # noqa: F401
+from .simulate import RunResult, Simulator, simulate  # noqa: F401
 
 __all__ = ["ModelInfo", "build_model", "save_model", "RunResult", "simulate", "Simulator"]

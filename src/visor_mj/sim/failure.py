@@ -58,7 +58,8 @@ from ..errors import VisorInputError
 from .failure_model import TENDON_LENGTH_M, build_failure_model
 from .model import rot_up
 
-__all__ = ["FailureSim", "run_compliant", "compliant_window", "failure_summary", "PRE_S", "SETTLE_S", "POST_LOSS_S", "RECORD_DT"]
+__all__ = ["FailureSim", "run_compliant", "compliant_window", "failure_summary", "PRE_S", "SETTLE_S",
+           "POST_LOSS_S", "RECORD_DT"]
 
 PRE_S = 1.0
 SETTLE_S = 1.0
@@ -207,7 +208,8 @@ class FailureSim:
     def fail_hinge(self, j, t=None, force=None):
         self.hinge_intact[j] = False
         self.data.eq_active[self.fi.hinge_eqs[j]] = 0
-        self.events.append({"time_s": float(self.data.time if t is None else t), "lock": f"hinge_{self.fi.hinge_names[j]}",
+        self.events.append({"time_s": float(self.data.time if t is None else t),
+                            "lock": f"hinge_{self.fi.hinge_names[j]}",
                             "kind": "hinge", "state": "failed",
                             "force_kN": float("nan") if force is None else float(force) / 1e3})
         if not self.hinge_intact.any():
@@ -775,7 +777,8 @@ def _dataset(records, attrs):
         return None
     keys = list(records[0])
     cols = {k: np.array([r.get(k, np.nan) for r in records], float) for k in keys}
-    ds = xr.Dataset({k: ("time", v) for k, v in cols.items() if k != "time_s"}, coords={"time_s": ("time", cols["time_s"])})
+    ds = xr.Dataset({k: ("time", v) for k, v in cols.items() if k != "time_s"},
+                    coords={"time_s": ("time", cols["time_s"])})
     ds.attrs.update(attrs)
     return ds
 

@@ -73,7 +73,8 @@ from .model import ARMATURE_HEAVE, ARMATURE_PITCH, ModelInfo, rot_up
 __all__ = ["FailureInfo", "build_failure_model", "CONTACT", "HINGE_SOLREF", "CONTACT_DIR"]
 
 #: Contact parameters of every collision geom (stated, issue 17 item 4).
-CONTACT = {"condim": 3, "friction": (0.3, 0.005, 0.0001), "solref": (0.005, 1.0), "solimp": (0.9, 0.95, 0.001, 0.5, 2.0),
+CONTACT = {"condim": 3, "friction": (0.3, 0.005, 0.0001), "solref": (0.005, 1.0),
+           "solimp": (0.9, 0.95, 0.001, 0.5, 2.0),
            "margin": 0.0}
 #: The hinge connects and the seat: as stiff as the time step allows (MuJoCo raises the time
 #: constant to 2 dt) with impedance 0.9999 (1e-4 of the load leaks into violation).
@@ -289,7 +290,8 @@ def build_failure_model(info: ModelInfo, hinges: dict, *, dt: float = 1e-4, damp
         spec.add_sensor(name="ramp_angle", type=S.mjSENS_JOINTPOS, objtype=O.mjOBJ_JOINT, objname="ramp_hinge")
 
     model = spec.compile()
-    nid = lambda o, n: mujoco.mj_name2id(model, o, n)
+    def nid(o, n):
+        return mujoco.mj_name2id(model, o, n)
     ids = {"ship": nid(O.mjOBJ_BODY, "ship"), "visor": nid(O.mjOBJ_BODY, "visor"),
            "visor_qpos": int(model.jnt_qposadr[nid(O.mjOBJ_JOINT, "visor_free")]),
            "visor_dof": int(model.jnt_dofadr[nid(O.mjOBJ_JOINT, "visor_free")])}

@@ -28,7 +28,8 @@ locks act on θ as one rotational spring of stiffness K = Σ k_i l_i² and each 
 f_i = k_i l_i M_L / K of the moment M_L they hold together (the statically indeterminate split
 of linear springs in parallel about one axis). The lock stiffnesses k_i (N/m, default 1e9 N/m =
 1000 MN/m per lock, a steel pin/lug of ~100 cm² over ~2 m) make the lock mode
-ω = sqrt(K/I_h) ≈ 260 rad/s (I_h ≈ 2.4e6 kg m² about the hinge), far above the wave loads (≤ 30 rad/s for the 0.1 s impact rise): the
+ω = sqrt(K/I_h) ≈ 190 rad/s (I_h ≈ 4.3e6 kg m² about the hinge, from the compiled inertia), far above
+the wave loads (≤ 30 rad/s for the 0.1 s impact rise): the
 locks are quasi-static. A 260 rad/s spring cannot be integrated at dt = 0.01 s (ω dt = 2), so the
 model carries the lock set as one *rigid* constraint on θ: the joint equality ``locks`` (θ = 0,
 solref (0.02, 1), impedance at its maximum 0.9999 so that only 1e-4 of the load leaks into
@@ -64,7 +65,7 @@ import numpy as np
 
 from ..errors import VisorInputError
 from ..fileio import atomic_write_text
-from ..loads import G, LCG, LPP, T_AFT, T_FWD, trim_draught
+from ..loads import LCG, LPP, T_AFT, T_FWD, G, trim_draught
 from ..paths import ESTONIA_DIR
 
 __all__ = ["ModelInfo", "build_model", "save_model", "MJCF_PATH", "DEFAULT_LOCK_STIFFNESS",
@@ -353,7 +354,6 @@ def build_compliant_lock_model(info: ModelInfo, dt: float = 2e-4, damping_ratio:
     spec.option.timestep = float(dt)
     spec.option.gravity = [0.0, 0.0, -G]
     spec.compiler.degree = False
-    R = rot_up(info.trim_rad)
     hinge_w = info.ship_origin + info.hinge_ship
     visor = spec.worldbody.add_body(name="visor", pos=hinge_w.tolist())
     visor.explicitinertial = True
@@ -365,7 +365,7 @@ def build_compliant_lock_model(info: ModelInfo, dt: float = 2e-4, damping_ratio:
     K = float(np.sum(info.lock_stiffness * info.lock_lever**2))
     ih = float(I[1, 1] + info.mass * np.sum(((info.com_hull - info.hinge_hull)[[0, 2]]) ** 2))
     names = []
-    for n, p, u, k, l in zip(info.lock_names, info.locks_hull, info.lock_dir_hull, info.lock_stiffness,
+    for n, p, u, k, _l in zip(info.lock_names, info.locks_hull, info.lock_dir_hull, info.lock_stiffness,
                              info.lock_lever):
         visor.add_site(name=f"v_{n}", pos=(p - info.hinge_hull).tolist())
         # the hull point lies 1 m from the lock along the direction the lock pulls the visor (u)

@@ -25,12 +25,11 @@ always closed.
 """
 from __future__ import annotations
 
-import io
 import os
 import sys
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Sequence
 
 import numpy as np
 
@@ -324,7 +323,8 @@ def track_from_series(model, info, series: dict, wave: Callable | None = None,
     qpos[:, model.jnt_qposadr[jid["visor_hinge"]]] = np.radians(
         np.asarray(series.get("opening_angle_deg", np.zeros(n)), float))
     data = mujoco.MjData(model)
-    site = lambda name: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, name)
+    def site(name):
+        return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, name)
     s_com, s_hinge = site("com"), site("hinge")
     s_locks = [site(f"visor_lock_{ln}") for ln in info.lock_names]
     ship = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "ship")

@@ -68,7 +68,7 @@ class Kinematics:
     #: (u_x, w): the incident wave's orbital velocity at the visor, m/s (bow load model only)
     flow: tuple | None = None
 
-    def sample(self, j: int) -> "Kinematics":
+    def sample(self, j: int) -> Kinematics:
         """The kinematics at sample ``j`` alone (arrays of length 1)."""
         sl = slice(j, j + 1)
         return Kinematics(self.t[sl], tuple(a[sl] for a in self.eta), tuple(a[sl] for a in self.heave),
@@ -697,7 +697,7 @@ class Simulator:
         return rows
 
     # ------------------------------------------------------------------ channels
-    def channels(self, kin: Kinematics, ld, f_locks, r: "Reactions", m_open, theta, inertia=None):
+    def channels(self, kin: Kinematics, ld, f_locks, r: Reactions, m_open, theta, inertia=None):
         """The output channels (names and units: :data:`visor_mj.scenario.CHANNELS`).
 
         ``r``: the reactions on the visor (:class:`Reactions`); ``inertia``: the visor's inertial
@@ -747,7 +747,8 @@ class Simulator:
                 hm = np.hypot(res.hinge_x, res.hinge_z)[: i_fail]
                 over = np.flatnonzero(hm > self.hinge_capacity)
                 if over.size and not any(e["lock"] == "hinge" and not e.get("visor_lost") for e in events):
-                    events.append({"time_s": float(k.t[over[0]]), "lock": "hinge", "force_kN": float(hm[over[0]] / 1e3)})
+                    events.append({"time_s": float(k.t[over[0]]), "lock": "hinge",
+                                   "force_kN": float(hm[over[0]] / 1e3)})
             ch = self.channels(k, ld, f, res, mo, th)
             if i_fail is not None:
                 out.append({c: np.asarray(v)[:i_fail] for c, v in ch.items()})
@@ -913,7 +914,6 @@ class Simulator:
         nhalf = int(round(w / self.dt))
         order = np.argsort(fz_peaks)[::-1]
         chosen = []
-        t_end = n_total * self.dt
         for i in order:
             if len(chosen) >= nwin:
                 break
@@ -949,7 +949,7 @@ class Simulator:
         n = 2 * nhalf + 1
         data = {c: np.full((len(wins), max(n, max((len(ch["time_s"]) for _, ch in wins), default=n))), np.nan)
                 for c in names}
-        for iw, (tp, ch) in enumerate(wins):
+        for iw, (_tp, ch) in enumerate(wins):
             for c in names:
                 data[c][iw, : len(ch[c])] = ch[c]
         ds = xr.Dataset({c: (("window", "sample"), data[c]) for c in names if c != "time_s"},
@@ -963,7 +963,8 @@ class Simulator:
 
     def _dataset(self, cols, names):
         import xarray as xr
-        ds = xr.Dataset({c: ("time", cols[c]) for c in names if c != "time_s"}, coords={"time_s": ("time", cols["time_s"])})
+        ds = xr.Dataset({c: ("time", cols[c]) for c in names if c != "time_s"},
+                        coords={"time_s": ("time", cols["time_s"])})
         ds.attrs["title"] = "visor-mj full record of one run"
         return annotate(ds)
 
