@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import trimesh
+from cli_errors import fails as _fails
 
 from visor_mj import seastate as ss
 from visor_mj.cli import main
@@ -27,17 +28,6 @@ from visor_mj.visor import visor_mesh
 
 DATA = Path(__file__).parent / "data"
 
-
-def _fails(capsys, argv, *match):
-    """Run the CLI, expect exit 2 with a one-line error that contains every string in ``match``."""
-    rc = main(argv)
-    err = capsys.readouterr().err.strip().splitlines()
-    errors = [e for e in err if e.startswith("visor-mj: error:")]
-    assert rc == 2, err
-    assert len(errors) == 1 and "Traceback" not in "\n".join(err), err
-    for m in match:
-        assert m in errors[0], errors[0]
-    return errors[0]
 
 
 def _scenario(tmp_path, text, name="s.toml"):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import xarray as xr
+from cli_errors import fails as _fails
 
 from visor_mj.cli import main
 from visor_mj.errors import VisorInputError
@@ -14,15 +15,6 @@ from visor_mj.sweep import member_seeds
 #: 2 headings x 2 speeds, one 72 s run per cell (15-20 encounters), on one process
 TINY = dict(headings=[150.0, 180.0], speeds=[10.0, 15.0], hours=0.02, runs=1, workers=1, progress=False)
 
-
-def _fails(capsys, argv, *match):
-    rc = main(argv)
-    err = capsys.readouterr().err.strip().splitlines()
-    errors = [e for e in err if e.startswith("visor-mj: error:")]
-    assert rc == 2, err
-    assert len(errors) == 1 and "Traceback" not in "\n".join(err), err
-    for m in match:
-        assert m in errors[0], errors[0]
 
 
 # --- Kaplan-Meier ---------------------------------------------------------------------------

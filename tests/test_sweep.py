@@ -12,6 +12,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 import xarray as xr
+from cli_errors import fails as _fails
 
 from visor_mj import sweep as S
 from visor_mj.cli import main
@@ -30,16 +31,6 @@ ensemble = 2
 ship.speed_kn = [10.0, 15.0]
 """
 
-
-def _fails(capsys, argv, *match):
-    rc = main(argv)
-    err = capsys.readouterr().err.strip().splitlines()
-    errors = [e for e in err if e.startswith("visor-mj: error:")]
-    assert rc == 2, err
-    assert len(errors) == 1 and "Traceback" not in "\n".join(err), err
-    for m in match:
-        assert m in errors[0], errors[0]
-    return errors[0]
 
 
 def _open(path):

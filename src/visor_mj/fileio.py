@@ -165,3 +165,21 @@ def check_figure_path(path, label: str = "--plot") -> Path:
     if not p.parent.is_dir():
         raise VisorInputError(f"{label}: folder does not exist: {p.parent}")
     return p
+
+
+def read_toml(path, label: str) -> dict:
+    """Parse the TOML file ``path``; a one-line :class:`VisorInputError` naming ``label`` (e.g.
+    "scenario", "sweep", "attachments") for a missing, unreadable, binary or invalid file."""
+    import tomllib
+
+    p = Path(path)
+    if not p.is_file():
+        raise VisorInputError(f"{label} file not found: {p}")
+    try:
+        return tomllib.loads(p.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise VisorInputError(f"{label}: cannot read {p}: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise VisorInputError(f"{label} {p.name}: not a text file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise VisorInputError(f"{label} {p.name}: invalid TOML ({str(exc).splitlines()[0]})") from None

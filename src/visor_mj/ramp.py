@@ -9,7 +9,6 @@ baseline, metres. Used by :mod:`visor_mj.sim.failure`; no MuJoCo here.
 """
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -97,15 +96,11 @@ def load_ramp(path=None) -> RampData:
     """The [ramp] table of the attachment data file (default ``models/estonia/visor_attachments.toml``).
 
     One-line :class:`VisorInputError` for a missing table or key, or a number without a source."""
+    from .fileio import read_toml
     from .visor import ATTACHMENTS_TOML
 
     p = Path(path) if path is not None else ATTACHMENTS_TOML
-    try:
-        raw = tomllib.loads(p.read_text())
-    except OSError as exc:
-        raise VisorInputError(f"ramp: cannot read {p}: {exc.strerror}") from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise VisorInputError(f"ramp {p.name}: invalid TOML ({str(exc).splitlines()[0]})") from None
+    raw = read_toml(p, "ramp")
     tab = raw.get("ramp")
     if not isinstance(tab, dict):
         raise VisorInputError(f"attachments {p.name}: missing table [ramp] (the bow ramp of the failure model)")

@@ -12,7 +12,6 @@ Relative paths are resolved against the scenario file's folder. Bad input raises
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
@@ -394,16 +393,10 @@ def _validate_failure(v: VisorConfig) -> None:
 
 def load_scenario(path, preset: str | None = None) -> Scenario:
     """Read a scenario TOML file (schema in the module docstring); ``preset`` as :func:`parse_scenario`."""
+    from .fileio import read_toml
+
     p = Path(path)
-    if not p.is_file():
-        raise VisorInputError(f"scenario file not found: {p}")
-    try:
-        raw = tomllib.loads(p.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise VisorInputError(f"scenario {p.name}: invalid TOML ({exc})") from None
-    except UnicodeDecodeError:
-        raise VisorInputError(f"scenario {p.name}: not a text file") from None
-    return parse_scenario(raw, base_dir=p.parent, source=str(p), preset=preset)
+    return parse_scenario(read_toml(p, "scenario"), base_dir=p.parent, source=str(p), preset=preset)
 
 
 #: The comment of each key in the schema, "section.key" -> text; a key with a None default shows

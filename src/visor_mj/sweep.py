@@ -70,7 +70,6 @@ import json
 import math
 import os
 import sys
-import tomllib
 import typing
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, fields
@@ -435,16 +434,10 @@ def parse_sweep(raw: dict, base_dir: Path | None = None, source: str | None = No
 
 def load_sweep(path) -> Sweep:
     """Read and validate a sweep file: every cell's scenario is checked before it returns."""
+    from .fileio import read_toml
+
     p = Path(path)
-    if not p.is_file():
-        raise VisorInputError(f"sweep file not found: {p}")
-    try:
-        raw = tomllib.loads(p.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise VisorInputError(f"{p.name}: invalid TOML ({exc})") from None
-    except UnicodeDecodeError:
-        raise VisorInputError(f"{p.name}: not a text file") from None
-    return parse_sweep(raw, base_dir=p.absolute().parent, source=str(p))
+    return parse_sweep(read_toml(p, "sweep"), base_dir=p.absolute().parent, source=str(p))
 
 
 # --------------------------------------------------------------------------------------------

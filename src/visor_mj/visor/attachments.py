@@ -144,15 +144,10 @@ def load_attachments(path=None, geom: VisorGeometry | None = None) -> VisorAttac
     estimates). Returns a :class:`VisorAttachments` with those points; ``.sources`` maps
     ``"hinges.x_m"``-style keys to the sources. One-line :class:`VisorInputError` for a bad file.
     """
-    import tomllib
+    from ..fileio import read_toml
 
     p = Path(path) if path is not None else ATTACHMENTS_TOML
-    try:
-        raw = tomllib.loads(p.read_text())
-    except OSError as exc:
-        raise VisorInputError(f"attachments: cannot read {p}: {exc.strerror}") from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise VisorInputError(f"attachments {p.name}: invalid TOML ({str(exc).splitlines()[0]})") from None
+    raw = read_toml(p, "attachments")
     sources, points, caps = {}, {}, {}
     for sec in ("visor", "hinges", "locks"):
         if not isinstance(raw.get(sec), dict):
