@@ -71,7 +71,6 @@ from .loads import (
     TERM_KEYS,
     VISOR_MASS,
     X_B,
-    FastTables,
     G,
     PressureTable,
     _clip_below,
@@ -376,7 +375,3 @@ def bow_loads(eta, heave, pitch, tables, *, bow: BowTablesLike, pressure: Pressu
     out["f_hydrostatic_pressure_z"] = fza
     return out
 
-
-def _check_tables(tables):
-    if not isinstance(tables, FastTables):
-        raise VisorInputError("bow_loads: the visor tables must be FastTables")
