@@ -26,6 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
+from visor_mj.stats import rise_time
+
 CASES = {
     "base 180 deg": {"ship": {"heading_deg": 180.0}},
     "bow seas 150 deg": {"ship": {"heading_deg": 150.0}},
@@ -42,12 +44,6 @@ MODELS = [
 ]
 P = (1e-3, 1e-4)
 
-
-def rise_time(t, y, j0, i):
-    """Seconds from 10 % to 90 % of the rise of y from sample j0 to sample i."""
-    a = y[i] - y[j0]
-    up = y[j0:i + 1] - y[j0]
-    return float(t[j0 + np.flatnonzero(up >= 0.9 * a)[0]] - t[j0 + np.flatnonzero(up >= 0.1 * a)[0]])
 
 
 def levels(pooled):

@@ -16,13 +16,12 @@ from __future__ import annotations
 import math
 import time
 
-import mujoco
 import numpy as np
 
 from visor_mj import loads as L
 from visor_mj.scenario import default_scenario
 from visor_mj.sim import Simulator
-from visor_mj.sim.failure import FailureSim, _kin_block
+from visor_mj.sim.failure import FailureSim, _kin_block, drop_test
 
 
 def clean(fs, gravity=False):
@@ -105,32 +104,8 @@ def main():
         ke.append(E[-1] - inf.mass * L.G * fs.data.xipos[fs._vid, 2])
     drift = np.max(np.abs(np.array(E) - E0)) / max(ke)
     print(f"3. free swing from 60 deg, dt 1 ms, 8 s: max |E - E0| / max KE = {drift:.2e}")
-    fs = FailureSim(sim, contact=True, ramp=False, dt=1e-4)
-    fs.set_intact(np.zeros(3, bool))
-    fs.reset(0.0, (0, 0, 0), (0, 0, 0))
-    fs.fail_hinge(0, 0.0)
-    fs.fail_hinge(1, 0.0)
-    d, m = fs.data, fs.model
-    d.qpos[fs._qv + 2] += 0.3
-    mujoco.mj_forward(m, d)
-    v6 = np.zeros(6)
-
-    def vcom():
-        mujoco.mj_fwdPosition(m, d)
-        mujoco.mj_fwdVelocity(m, d)
-        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, fs._vid, v6, 0)
-        return v6[3:].copy()
-
-    v = [vcom()]
-    Fc, nc = [], []
-    for _ in range(6000):
-        fs.step(0.0, 0.0, np.zeros(6), check=False)
-        hc, _, n = fs.contact_forces()
-        Fc.append(hc)
-        nc.append(n)
-        v.append(vcom())
-    Fc, v = np.array(Fc), np.array(v)
-    i0 = int(np.flatnonzero(np.array(nc) > 0)[0])
+    fs, v, Fc, nc = drop_test(sim, 0.3, 6000, 1e-4)
+    i0 = int(np.flatnonzero(nc > 0)[0])
     dp = inf.mass * (v[-1] - v[i0])
     imp = 1e-4 * (Fc[i0:].sum(axis=0) + np.array([0, 0, -inf.mass * L.G]) * (len(Fc) - i0))
     print(f"   drop 0.3 m onto the forepeak deck: impact {v[i0, 2]:.3f} m/s, "

@@ -14,12 +14,7 @@ import sys
 
 import numpy as np
 
-
-def rise_time(t, y, j0, i):
-    """Seconds from 10 % to 90 % of the rise of y from sample j0 to sample i."""
-    a = y[i] - y[j0]
-    up = y[j0:i + 1] - y[j0]
-    return float(t[j0 + np.flatnonzero(up >= 0.9 * a)[0]] - t[j0 + np.flatnonzero(up >= 0.1 * a)[0]])
+from visor_mj.stats import rise_time
 
 
 def main(argv=None):

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 
-import mujoco
 import numpy as np
 import pytest
 
@@ -16,7 +15,7 @@ from visor_mj.paths import ESTONIA_DIR
 from visor_mj.ramp import RAMP_KEYS, load_ramp
 from visor_mj.scenario import CHOICES, default_scenario, load_scenario
 from visor_mj.sim import Simulator
-from visor_mj.sim.failure import FailureSim, compliant_window
+from visor_mj.sim.failure import FailureSim, compliant_window, drop_test
 from visor_mj.sim.posed import PosedPanels
 
 STIFF = {"atlantic": 3000.0, "side_port": 1000.0, "side_starboard": 500.0}     # MN/m
@@ -163,33 +162,9 @@ def test_free_swing_conserves_energy(base):
 def test_drop_onto_the_forepeak_deck_balances_momentum(base):
     """Hinges and locks gone, the visor dropped 0.3 m onto the forepeak deck: the contact impulse
     (mj_contactForce) less the weight's equals the change of its momentum."""
-    fs = FailureSim(base, contact=True, ramp=False, dt=1e-4)
-    fs.set_intact(np.zeros(3, bool))
-    fs.reset(0.0, (0, 0, 0), (0, 0, 0))
-    fs.fail_hinge(0, 0.0)
-    fs.fail_hinge(1, 0.0)
+    fs, v, Fc, nc = drop_test(base, 0.3, 6000, 1e-4)
     assert fs.lost and [e["kind"] for e in fs.events] == ["hinge", "hinge", "visor"]
-    d, m = fs.data, fs.model
-    d.qpos[fs._qv + 2] += 0.3
-    mujoco.mj_forward(m, d)
     mass = base.info.mass
-    v6 = np.zeros(6)
-
-    def v_com():
-        mujoco.mj_fwdPosition(m, d)
-        mujoco.mj_fwdVelocity(m, d)
-        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, fs._vid, v6, 0)
-        return v6[3:].copy()
-
-    v = [v_com()]
-    Fc, nc = [], []
-    for _ in range(6000):
-        fs.step(0.0, 0.0, np.zeros(6), check=False)
-        hc, _, n = fs.contact_forces()
-        Fc.append(hc)
-        nc.append(n)
-        v.append(v_com())
-    Fc, v, nc = np.array(Fc), np.array(v), np.array(nc)
     i0 = int(np.flatnonzero(nc > 0)[0])
     assert v[i0, 2] == pytest.approx(-math.sqrt(2 * L.G * 0.32), rel=0.01)     # 0.3 m + the 0.02 m clearance
     dp = mass * (v[-1] - v[i0])

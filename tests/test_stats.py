@@ -246,3 +246,13 @@ def test_constant_tail_gives_its_value_not_nan_or_tiny():
     assert stats.level_at(z, 1e-4, "weibull") == 0.0
     lo, hi = stats.level_band([z, z], 1e-4, n_boot=5)
     assert lo == hi == 0.0
+
+
+def test_rise_time_of_a_ramp_and_of_a_step():
+    """10-90 % rise: 0.8 of a linear ramp's duration; zero for a step (both thresholds at one sample)."""
+    from visor_mj.stats import rise_time
+
+    t = np.linspace(0.0, 2.0, 2001)
+    assert rise_time(t, 3.0 * t + 5.0, 0, 2000) == pytest.approx(1.6, abs=2e-3)
+    step = (t >= 1.0).astype(float)
+    assert rise_time(t, step, 0, 2000) == pytest.approx(0.0, abs=1e-12)

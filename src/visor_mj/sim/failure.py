@@ -58,7 +58,7 @@ from ..errors import VisorInputError
 from .failure_model import TENDON_LENGTH_M, build_failure_model
 from .model import rot_up
 
-__all__ = ["FailureSim", "run_compliant", "compliant_window", "failure_summary", "PRE_S", "SETTLE_S",
+__all__ = ["FailureSim", "drop_test", "run_compliant", "compliant_window", "failure_summary", "PRE_S", "SETTLE_S",
            "POST_LOSS_S", "RECORD_DT"]
 
 PRE_S = 1.0
@@ -549,6 +549,40 @@ class FailureSim:
 
 
 G_ = L.G
+
+
+def drop_test(sim, height_m: float = 0.3, steps: int = 6000, dt: float = 1e-4):
+    """The visor, free of its hinges and locks, dropped ``height_m`` onto the forepeak deck.
+
+    No water, contact on, no ramp; ``steps`` steps of ``dt``. Returns ``(fs, v, contact, n_contact)``:
+    the :class:`FailureSim`, the COM velocity (steps + 1, 3) m/s at the step ends, the contact force
+    on the visor (steps, 3) N and the number of contacts per step. The check of the momentum
+    balance (``scripts/failure_checks.py``, ``tests/test_failure.py``)."""
+    fs = FailureSim(sim, contact=True, ramp=False, dt=dt)
+    fs.set_intact(np.zeros(3, bool))
+    fs.reset(0.0, (0, 0, 0), (0, 0, 0))
+    fs.fail_hinge(0, 0.0)
+    fs.fail_hinge(1, 0.0)
+    d, m = fs.data, fs.model
+    d.qpos[fs._qv + 2] += height_m
+    mujoco.mj_forward(m, d)
+    v6 = np.zeros(6)
+
+    def v_com():
+        mujoco.mj_fwdPosition(m, d)
+        mujoco.mj_fwdVelocity(m, d)
+        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, fs._vid, v6, 0)
+        return v6[3:].copy()
+
+    v = [v_com()]
+    fc, nc = [], []
+    for _ in range(steps):
+        fs.step(0.0, 0.0, np.zeros(6), check=False)
+        hc, _, n = fs.contact_forces()
+        fc.append(hc)
+        nc.append(n)
+        v.append(v_com())
+    return fs, np.array(v), np.array(fc), np.array(nc)
 
 
 def _kin_block(sim, we, coeffs, t0, n, dt):

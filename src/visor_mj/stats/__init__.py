@@ -36,6 +36,7 @@ from .encounters import (
     encounter_minima,
     encounter_starts,
     rayleigh_exceedance,
+    rise_time,
 )
 from .extremes import (
     MIN_TAIL_POINTS,
@@ -56,6 +57,7 @@ from .extremes import (
 from .levels import LevelHistogram, level_distribution
 
 __all__ = [
+    "rise_time",
     "encounter_starts",
     "encounter_maxima",
     "encounter_minima",

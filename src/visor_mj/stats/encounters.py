@@ -19,7 +19,7 @@ from ..seastate import rayleigh_exceedance as _rayleigh
 from ..seastate import zero_upcrossings
 
 __all__ = ["encounter_starts", "encounter_maxima", "encounter_minima", "encounter_argmax", "EncounterAccumulator",
-           "crest_trough", "rayleigh_exceedance"]
+           "crest_trough", "rayleigh_exceedance", "rise_time"]
 
 
 def encounter_starts(eta) -> np.ndarray:
@@ -248,3 +248,13 @@ def rayleigh_exceedance(a, hs: float | None = None, m0: float | None = None) -> 
     if hs is None:
         hs = 4.0 * np.sqrt(require_positive("m0", m0))
     return _rayleigh(np.clip(np.asarray(a, dtype=float), 0, None), hs)
+
+
+def rise_time(t, y, j0: int, i: int) -> float:
+    """Seconds from 10 % to 90 % of the rise of ``y`` (s-sampled at ``t``) from sample ``j0`` to
+    sample ``i`` (VALC106 §5: the rise of the largest loads)."""
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    a = y[i] - y[j0]
+    up = y[j0:i + 1] - y[j0]
+    return float(t[j0 + np.flatnonzero(up >= 0.9 * a)[0]] - t[j0 + np.flatnonzero(up >= 0.1 * a)[0]])
