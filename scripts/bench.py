@@ -206,7 +206,8 @@ def reproduce_wall(ensemble: int = 1, figures: bool = True):
 def campaign_bench(ensemble: int):
     """Issue 13: the full reproduction, and (``ensemble`` > 1) the K-member ensemble of the 11
     cases, side by side in this run."""
-    rows = [("visor-mj reproduce (11 cases, 396 h, figures)", 396.0, reproduce_wall())]
+    rows = [("visor-mj reproduce (11 cases, 396 h, figures)", 396.0, reproduce_wall()),
+            ("visor-mj reproduce --no-figures", 396.0, reproduce_wall(figures=False))]
     if ensemble > 1:
         rows.append((f"visor-mj reproduce --ensemble {ensemble} --no-figures", 396.0 * ensemble,
                      reproduce_wall(ensemble, figures=False)))

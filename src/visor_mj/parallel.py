@@ -1,6 +1,6 @@
 """How the work uses the cores: the worker count and one BLAS thread per process.
 
-This module owns two execution choices, not physics:
+This module owns three execution choices, not physics:
 
 - :func:`default_workers`: the number of cores this process may use (the default ``--workers``
   of ``reproduce`` and ``sweep``);
@@ -10,14 +10,15 @@ This module owns two execution choices, not physics:
   processes it oversubscribes the cores. On the 2-core development machine one such product took
   about 20 ms with the default threads and 2-7 ms with one (load average 7). The results are the
   same bit for bit: the threads split the rows of the product, not its sums (the campaign tables
-  and summaries were compared to the last digit).
+  and summaries were compared to the last digit);
+- :func:`counted`: the one progress bar of results coming back from worker processes.
 """
 from __future__ import annotations
 
 import os
 from contextlib import contextmanager
 
-__all__ = ["default_workers", "single_blas_thread"]
+__all__ = ["default_workers", "single_blas_thread", "counted"]
 
 
 def default_workers() -> int:
@@ -35,3 +36,21 @@ def single_blas_thread():
 
     with threadpool_limits(limits=1, user_api="blas"):
         yield
+
+
+def counted(results, total: int, desc: str, progress: bool, unit: str = "run"):
+    """Yield the ``results``, counting them on one progress bar (the workers run quietly).
+
+    Iterate it only after the workers are forked: the bar is made at the first result."""
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=total, unit=unit, desc=desc, leave=False)
+    try:
+        for item in results:
+            if bar is not None:
+                bar.update(1)
+            yield item
+    finally:
+        if bar is not None:
+            bar.close()

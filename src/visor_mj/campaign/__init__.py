@@ -36,7 +36,10 @@ from the finished runs and cases (matched on the case file's hash, hours per run
 Modules
 -------
 * :mod:`~visor_mj.campaign.cases`   -- the case files and ``--cases`` names (Table 4.1 rows)
-* :mod:`~visor_mj.campaign.runner`  -- the run loop, resume and workers; :func:`run_campaign`
+* :mod:`~visor_mj.campaign.runner`  -- the run loop and workers; :func:`run_case`, :func:`run_campaign`
+* :mod:`~visor_mj.campaign.plan`    -- what a case still needs (resume) and its summary row
+* :mod:`~visor_mj.campaign.pool`    -- every simulation of a campaign on one pool of worker processes
+* :mod:`~visor_mj.campaign.ensemble` -- the members of ``--ensemble K`` and their spread
 * :mod:`~visor_mj.campaign.summary` -- the statistics of a case from its runs (pure)
 * :mod:`~visor_mj.campaign.io`      -- the files: run records, windows, level distributions, JSON, tables
 * :mod:`~visor_mj.campaign.plots`   -- the figures of VALC106 §5 and the appendices

@@ -25,6 +25,7 @@ the case's own runs.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -35,7 +36,7 @@ from ..sweep import LEVEL_CHANNELS
 from .io import load_run, save_run
 from .summary import PROBS, pkey
 
-__all__ = ["ENSEMBLE_CHANNELS", "member_scenario", "member_levels", "ensemble_summary", "run_ensemble"]
+__all__ = ["ENSEMBLE_CHANNELS", "member_scenario", "member_levels", "ensemble_summary", "MemberPlan", "plan_members"]
 
 #: The channels whose levels the ensemble reports (present ones only): those of a sweep.
 ENSEMBLE_CHANNELS = LEVEL_CHANNELS
@@ -102,23 +103,46 @@ def ensemble_summary(members: Sequence[dict]) -> dict:
     return doc
 
 
-def run_ensemble(scenario, members: int, folder: Path, config: dict, member0: dict, simulate_runs, *,
-                 workers: int = 1, progress: bool = True, log=None) -> dict:
-    """Run (or resume) members ``1 … members − 1`` of a case and return :func:`ensemble_summary`.
+@dataclass
+class MemberPlan:
+    """Members ``1 … K − 1`` of a case (:func:`plan_members`): the scenario whose run ``i`` is
+    run ``i mod R`` of member ``i // R + 1`` (:func:`member_scenario`), each run's file and
+    config, the records found finished and the runs still to simulate (``todo``)."""
+
+    scenario: object
+    members: int
+    paths: list
+    configs: list
+    records: dict
+    todo: list
+
+    def store(self, i: int, res) -> dict:
+        """Save member run ``i`` and keep its record."""
+        self.records[i] = save_run(self.paths[i], res, self.configs[i])
+        return self.records[i]
+
+    def summary(self, member0: dict) -> dict:
+        """:func:`ensemble_summary` of ``member0`` (the case's own :func:`member_levels`) and the
+        members, all of whose runs are stored."""
+        runs = self.scenario.run.runs // (self.members - 1)
+        per = [member0] + [member_levels([self.records[(m - 1) * runs + r]["peaks"] for r in range(runs)])
+                           for m in range(1, self.members)]
+        return ensemble_summary(per)
+
+
+def plan_members(scenario, members: int, folder: Path, config: dict, log=None) -> MemberPlan | None:
+    """The :class:`MemberPlan` of members ``1 … members − 1`` of a case (None for one member).
 
     ``scenario``: the case's scenario (its hours and runs); ``folder``: the case's ``ensemble/``
     folder; ``config``: the case's run config (a stored member run is reused only when its config
-    and seed match); ``member0``: the :func:`member_levels` of the case itself;
-    ``simulate_runs``: :func:`visor_mj.campaign.runner.simulate_runs` (given by the runner, which
-    calls this module)."""
+    and seed match)."""
     members = check_ensemble(members)
     if members == 1:
-        return ensemble_summary([member0])
+        return None
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     sc = member_scenario(scenario, members)
     runs = int(scenario.run.runs)
-
     paths = [folder / f"m{i // runs + 1}_run{i % runs}.npz" for i in range(sc.run.runs)]
     confs = [dict(config, seed=int(sc.sea.seeds[i])) for i in range(sc.run.runs)]
     loaded: dict[int, dict] = {}
@@ -131,8 +155,4 @@ def run_ensemble(scenario, members: int, folder: Path, config: dict, member0: di
             todo.append(i)
     if todo and log is not None and len(todo) < sc.run.runs:
         log(f"{scenario.name}: {sc.run.runs - len(todo)} ensemble runs resumed")
-    for i, res in simulate_runs(sc, todo, workers=workers, progress=progress):
-        loaded[i] = save_run(paths[i], res, confs[i])
-    per = [member0] + [member_levels([loaded[(m - 1) * runs + r]["peaks"] for r in range(runs)])
-                       for m in range(1, members)]
-    return ensemble_summary(per)
+    return MemberPlan(sc, members, paths, confs, loaded, todo)

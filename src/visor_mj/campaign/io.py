@@ -77,13 +77,14 @@ def _write_npz(path: Path, arrays: dict) -> None:
 def save_run(path: Path, res, config: dict) -> dict:
     """Write the per-encounter records of ``res`` (a :class:`visor_mj.sim.RunResult`) to ``path``.
 
-    Returns the record as :func:`load_run` reads it back (less ``peak_time_s`` among the peaks).
+    Returns the record as :func:`load_run` reads it back (``peak_time_s`` among the peaks, so
+    that a case summarised from fresh runs and one resumed from their files are the same).
     The duration is ``res.metadata["simulated_s"]`` (shorter than the run after a lock failure).
     """
     peaks = {k: np.asarray(v) for k, v in res.peaks.items()}
-    arrays = {f"max__{k}": v for k, v in peaks.items()}
     if res.peak_times_s is not None:
-        arrays["max__peak_time_s"] = np.asarray(res.peak_times_s, dtype=float)
+        peaks["peak_time_s"] = np.asarray(res.peak_times_s, dtype=float)
+    arrays = {f"max__{k}": v for k, v in peaks.items()}
     minima = dict(res.minima)
     arrays.update({f"min__{k}": np.asarray(v) for k, v in minima.items()})
     info = {"config": config, "duration_s": float(res.metadata["simulated_s"]),

@@ -132,6 +132,6 @@ def synthesize(omega_e, coeffs: Mapping[str, np.ndarray], dt: float, n: int, t0:
         ts = t0 + s * dt
         Dj = np.exp(-1j * w * ts)[:, None] * D
         R = np.concatenate([Dj.real, Dj.imag], axis=0)  # (2N, 3M)
-        out = basis[: e - s] @ R
+        out = np.ascontiguousarray((basis[: e - s] @ R).T)  # (3M, m): each channel one contiguous row
         t = ts + tau[: e - s]
-        yield t, {name: (out[:, i], out[:, M + i], out[:, 2 * M + i]) for i, name in enumerate(names)}
+        yield t, {name: (out[i], out[M + i], out[2 * M + i]) for i, name in enumerate(names)}

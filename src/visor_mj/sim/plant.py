@@ -107,7 +107,14 @@ class Plant:
     def reactions_fast(self, kin: Kinematics, ld):
         """Rigid-body (Newton-Euler) reactions of the locked visor on the prescribed hull, vectorised.
 
-        Returns Fr (world x, z) on the visor through the joint and the opening moment (N m)."""
+        Returns Fr (world x, z) on the visor through the joint, the opening moment (N m) and the
+        cosine and sine of the visor's bow-up angle (:meth:`reactions_and_accel` without the COM
+        acceleration)."""
+        return self.reactions_and_accel(kin, ld)[:5]
+
+    def reactions_and_accel(self, kin: Kinematics, ld):
+        """:meth:`reactions_fast` and, last, the COM acceleration (x, z) of :meth:`com_accel`
+        that they use (the visor's inertial force is −m times it)."""
         Fx, Fz, m_h, _, (c, s, ct, st, cx, cz) = self._hydro_wrench(kin, ld)
         acx, acz = self.com_accel(kin, c, s)
         a = kin.pitch[2]
@@ -115,7 +122,7 @@ class Plant:
         Fr_x = m * acx - Fx
         Fr_z = m * acz + m * G - Fz
         m_open = m_h + cx * (-m * G - m * acz) - cz * (-m * acx) - self.iyy * a
-        return Fr_x, Fr_z, m_open, ct, st
+        return Fr_x, Fr_z, m_open, ct, st, (acx, acz)
 
     def com_accel(self, kin: Kinematics, c=None, s=None):
         """World acceleration (x, z), m/s², of the locked visor's COM carried by the prescribed hull.

@@ -43,6 +43,8 @@ exact and fast reactions), :mod:`.locks` (the lock split and the failure events)
 """
 from __future__ import annotations
 
+import copy as _copy
+import functools
 import math
 import os
 import time as _time
@@ -131,6 +133,18 @@ class Simulator(Plant):
         res = {k: overrides.pop(k) for k in _RESOLVE_KW if k in overrides}
         return cls(scenario, resolve_inputs(scenario, **res), **overrides)
 
+    def for_scenario(self, scenario: Scenario) -> Simulator:
+        """This prepared simulator for ``scenario``, which may differ from its own scenario only in
+        the seeds, the run length and count, the name and the ``[output]`` settings: a shallow copy
+        sharing the model, the tables and the RAO cache (no set-up; the same results, bit for bit,
+        as a Simulator of ``scenario`` made afresh). Anything else differing is a one-line error."""
+        if physics_key(scenario) != physics_key(self.sc):
+            raise VisorInputError(f"scenario {scenario.name!r} differs from {self.sc.name!r} in more than "
+                                  "its seeds, run length and outputs; make a Simulator of its own")
+        new = _copy.copy(self)
+        new.sc = scenario
+        return new
+
     def warm_up(self):
         """Do the one-time lazy work of a first run now (load the hull offsets for the RAOs, import
         xarray for the windows), so that worker processes forked afterwards inherit it."""
@@ -172,16 +186,9 @@ class Simulator(Plant):
                 if not two:
                     raise VisorInputError("a short-crested sea needs a transfer callable of (omega, heading_rad)")
                 return self.transfer(w, h)
-            from ..hull import load_offsets
-            from ..paths import ESTONIA_DIR
             from ..strip import raos
             if self._hull is None:
-                from ..hull import hydrostatics
-                from ..strip import section_data
-                self._hull = load_offsets(ESTONIA_DIR / "estonia.toml")
-                sh = self.sc.ship          # the section maps once per Simulator (close-fit takes ~1 s)
-                self._sections = section_data(self._hull, warn=False, lcg=hydrostatics(self._hull).lcg_m,
-                                              sections=sh.sections)
+                self._hull, self._sections = _hull_sections(self.sc.ship.sections)
             r = raos(self._hull, w, self.speed, h, warn=False, sections=self._sections,
                      formulation=self.sc.ship.strip_formulation, unified=self.sc.ship.unified)
             return r.heave, r.pitch
@@ -322,14 +329,15 @@ class Simulator(Plant):
         """Channels for consecutive chunks. Returns (list of channel dicts, active, failure or None)."""
         lds = [self.loads(k) for k in kins]
         if method == "exact":
-            reac = self.reactions_exact(kins, lds)
-        else:
-            reac = [self.reactions_fast(k, ld) + (0.0,) for k, ld in zip(kins, lds)]
+            reac = [r + (None,) for r in self.reactions_exact(kins, lds)]
+        else:   # (its COM acceleration is the one of the channels' inertial force: computed once)
+            reac = [r[:5] + (0.0, r[5]) for r in (self.reactions_and_accel(k, ld) for k, ld in zip(kins, lds))]
         out = []
-        for k, ld, (Frx, Frz, mo, ct, st, th) in zip(kins, lds, reac):
+        for k, ld, (Frx, Frz, mo, ct, st, th, acc) in zip(kins, lds, reac):
             f, active, res, i_fail = locks.split(self.info, Frx, Frz, mo, ct, st, active, k.t, events)
             locks.log_hinge_exceedance(res, i_fail, k.t, self.hinge_capacity, events)
-            ch = self.channels(k, ld, f, res, mo, th)
+            inertia = None if acc is None else (-self.mass * acc[0], -self.mass * acc[1])
+            ch = self.channels(k, ld, f, res, mo, th, inertia)
             if i_fail is not None:
                 out.append({c: np.asarray(v)[:i_fail] for c, v in ch.items()})
                 return out, active, (k, ld, i_fail)
@@ -521,12 +529,38 @@ class Simulator(Plant):
 _LAST: dict = {}
 
 
-def _sim_key(scenario: Scenario):
+@functools.lru_cache(maxsize=4)
+def _hull_sections(sections: str):
+    """The shipped hull and its section maps of kind ``sections`` (close-fit takes about 1 s):
+    made once per process and shared, read only, by its Simulators."""
+    from ..hull import hydrostatics, load_offsets
+    from ..paths import ESTONIA_DIR
+    from ..strip import section_data
+
+    hull = load_offsets(ESTONIA_DIR / "estonia.toml")
+    return hull, section_data(hull, warn=False, lcg=hydrostatics(hull).lcg_m, sections=sections)
+
+
+def _scenario_key(scenario: Scenario, *, seeds: bool, output: bool) -> str:
+    """The scenario as a string, less its name, source, run length and count (and, when not
+    asked for, its seeds and ``[output]``)."""
     d = scenario.to_dict()
     d["run"] = {k: v for k, v in d["run"].items() if k not in ("hours", "runs")}
-    d.pop("name", None)
-    d.pop("source", None)
+    if not seeds:
+        d["sea"] = {k: v for k, v in d["sea"].items() if k != "seeds"}
+    for k in ("name", "source") + (() if output else ("output",)):
+        d.pop(k, None)
     return repr(d)
+
+
+def _sim_key(scenario: Scenario) -> str:
+    return _scenario_key(scenario, seeds=True, output=True)
+
+
+def physics_key(scenario: Scenario) -> str:
+    """What a prepared :class:`Simulator` depends on: the scenario less its seeds, run length and
+    count, name, source and ``[output]`` (:meth:`Simulator.for_scenario`)."""
+    return _scenario_key(scenario, seeds=False, output=False)
 
 
 def simulate(scenario: Scenario, run: int = 0, method: str | None = None, progress: bool = True,

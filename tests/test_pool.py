@@ -1,0 +1,77 @@
+"""The campaign on one pool of workers (visor_mj.campaign.pool) against the campaign case after case.
+
+Both paths must write the same files: the tables and the case summaries byte for byte, the run
+records, level distributions and windows array for array (the run files differ only in their wall
+time). A resumed pooled campaign must give the same files again; and the prepared Simulator
+that the pool's level and member runs go through (:meth:`Simulator.for_scenario`) must give what a
+Simulator made afresh for their scenario gives.
+"""
+from __future__ import annotations
+
+import filecmp
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from visor_mj import campaign
+from visor_mj.errors import VisorInputError
+from visor_mj.scenario import default_scenario
+from visor_mj.sim import Simulator
+
+
+def _same_outputs(a: Path, b: Path) -> None:
+    files = sorted(p.relative_to(a) for p in a.rglob("*") if p.is_file())
+    assert files == sorted(p.relative_to(b) for p in b.rglob("*") if p.is_file())
+    for rel in files:
+        fa, fb = a / rel, b / rel
+        if rel.name == "campaign.json":
+            da, db = (json.loads(f.read_text()) for f in (fa, fb))
+            da.pop("wall_s"), db.pop("wall_s")
+            assert da == db
+        elif fa.suffix in (".csv", ".md", ".json"):
+            assert filecmp.cmp(fa, fb, shallow=False), rel
+        elif fa.suffix == ".npz":
+            with np.load(fa) as za, np.load(fb) as zb:
+                assert za.files == zb.files, rel
+                for k in za.files:
+                    if k != "info_json":                    # its metadata holds the wall time
+                        assert np.array_equal(za[k], zb[k], equal_nan=True), (rel, k)
+        elif fa.suffix == ".nc":
+            assert xr.load_dataset(fa).identical(xr.load_dataset(fb)), rel
+        else:                                               # pragma: no cover
+            raise AssertionError(f"unexpected file {rel}")
+
+
+@pytest.mark.slow
+def test_the_pooled_campaign_writes_what_the_case_after_case_campaign_writes_and_resumes(tmp_path):
+    cases = campaign.resolve_cases(["1", "9"])
+    kw = dict(hours=0.05, runs=2, progress=False, figures=False, ensemble=2, log=lambda m: None)
+    campaign.run_campaign(cases, tmp_path / "serial", workers=1, **kw)
+    campaign.run_campaign(cases, tmp_path / "pool", workers=2, **kw)
+    _same_outputs(tmp_path / "serial", tmp_path / "pool")
+    # an interrupted pooled campaign: a run, a member run, a level file and a summary lost
+    c1, c9 = (campaign.case_dir(tmp_path / "pool", s) for s in cases)
+    for f in (c1 / "run1.npz", c1 / "summary.json", c9 / "levels.npz", c9 / "ensemble" / "m1_run0.npz",
+              c9 / "summary.json"):
+        f.unlink()
+    campaign.run_campaign(cases, tmp_path / "pool", workers=2, **kw)
+    _same_outputs(tmp_path / "serial", tmp_path / "pool")
+
+
+def test_a_simulator_for_another_scenario_runs_as_one_made_for_it():
+    sc = default_scenario().with_(run={"hours": 0.05})
+    sim = Simulator(sc)
+    other = sc.with_(sea={"seeds": [21, 22]}, run={"hours": 0.02, "runs": 2},
+                     output={"windows_per_run": 0, "full_series": True, "channels": ["fz_kN"]})
+    got = sim.for_scenario(other).run(1, progress=False)
+    want = Simulator(other).run(1, progress=False)
+    assert got.metadata["seed"] == 22 and got.windows.sizes["window"] == 0
+    for k, v in want.peaks.items():
+        assert np.array_equal(got.peaks[k], v), k
+    assert got.series.identical(want.series)
+    assert sim.sc is sc                                     # the original is left as it was
+    with pytest.raises(VisorInputError, match="differs from"):
+        sim.for_scenario(sc.with_(sea={"hs": 5.0}))
