@@ -15,7 +15,7 @@ import pytest
 from cli_errors import fails
 
 from visor_mj import campaign
-from visor_mj.campaign.ensemble import ensemble_summary, member_levels, member_scenario
+from visor_mj.campaign.ensemble import ENSEMBLE_CHANNELS, ensemble_summary, member_levels, member_scenario
 from visor_mj.errors import VisorInputError
 from visor_mj.scenario import load_scenario
 from visor_mj.sweep import member_seeds
@@ -49,6 +49,7 @@ def test_member_scenario_lays_the_members_seeds_end_to_end():
         for r in range(3):
             assert ms.seed((m - 1) * 3 + r) == member_seeds(sc.sea.seeds[:3], m)[r]
     assert ms.output.windows_per_run == 0 and not ms.output.full_series
+    assert "fz_kN" in ms.output.channels and set(ms.output.channels) <= set(ENSEMBLE_CHANNELS)
 
 
 @pytest.mark.slow

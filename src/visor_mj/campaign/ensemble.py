@@ -18,7 +18,8 @@ K sets:
 The member runs of all members go through one prepared simulator, as runs ``0 … (K−1)·R − 1``
 of one scenario whose seeds are the members' seeds one after the other
 (:func:`member_scenario`), on the campaign's worker processes. They observe only the
-per-encounter maxima (no time windows, no full series): the windows do not change the maxima.
+per-encounter maxima of the channels whose levels the ensemble reports (no other channel, no time
+windows, no full series): none of these changes the maxima.
 Each member run is saved as ``<case>/ensemble/m<m>_run<r>.npz`` with its config and resumes like
 the case's own runs.
 """
@@ -54,14 +55,17 @@ def member_scenario(scenario, members: int):
 
     Run ``(m − 1)·R + r`` of the result is run ``r`` of member ``m`` (R = ``scenario.run.runs``):
     seed :func:`visor_mj.sweep.member_seeds` ``(base, m)[r]``. It keeps the per-encounter maxima
-    only (no windows, no full series)."""
+    of the :data:`ENSEMBLE_CHANNELS` only (no other channel, no windows, no full series: none of
+    them changes the maxima)."""
+    from ..scenario import CHANNELS
     from ..sweep import member_seeds
 
     runs = int(scenario.run.runs)
     base = tuple(scenario.sea.seeds[:runs])
     seeds = [s for m in range(1, members) for s in member_seeds(base, m)]
     return scenario.with_(sea={"seeds": seeds}, run={"runs": len(seeds)},
-                          output={"windows_per_run": 0, "full_series": False})
+                          output={"windows_per_run": 0, "full_series": False,
+                                  "channels": [c for c in ENSEMBLE_CHANNELS if c in CHANNELS]})
 
 
 def member_levels(peaks_runs: Sequence[dict], channels: Sequence[str] = ENSEMBLE_CHANNELS) -> dict:
