@@ -34,6 +34,16 @@ def _pyplot():
     return plt
 
 
+def _tight_layout(fig) -> None:
+    """What ``fig.tight_layout()`` does (the same engine, ``rect=None`` as there: one pass), without
+    the placeholder layout engine it leaves on the figure: with one, savefig draws the whole figure
+    once more (to lay it out again) before it draws it into the file. The same subplot parameters,
+    so the same pixels."""
+    from matplotlib.layout_engine import TightLayoutEngine
+
+    TightLayoutEngine(rect=None).execute(fig)
+
+
 @contextmanager
 def _mpl():
     plt = _pyplot()
@@ -89,7 +99,7 @@ def _exceedance_figure(plt, fig_no: str, members: list[CaseSpec], runs_of: dict)
     axs[0].legend(fontsize=7, loc="lower left")
     fig.suptitle(f"Exceedance per wave encounter (style of VALC106 Fig. {fig_no}); "
                  "dashed: log-linear tail fit")
-    fig.tight_layout()
+    _tight_layout(fig)
     return fig
 
 
@@ -226,7 +236,7 @@ def plot_time_history(plt, wins, spec: CaseSpec):
     a1.set_xlim(t[i] - 8, t[i] + 6)
     fig.suptitle(f"{spec.label}\nhighest F_Z = {d['fz_kN'][i]:,.0f} kN (run {run}, "
                  f"t = {t[i]:.2f} s), VALC106 App. 1 style", fontsize=10)
-    fig.tight_layout()
+    _tight_layout(fig)
     return fig
 
 
@@ -278,7 +288,7 @@ def plot_distributions(plt, runs: list[dict], spec: CaseSpec, levels: dict | Non
         a.grid(True, which="both", alpha=0.3)
     axs[0].set_ylabel("exceedance probability per encounter")
     fig.suptitle(f"{spec.label}: peak and level distributions (VALC106 App. 2 style)", fontsize=10)
-    fig.tight_layout()
+    _tight_layout(fig)
     return fig
 
 
@@ -337,5 +347,5 @@ def plot_trends(plt, rows: list[dict]):
     k = max(((r.get("ensemble") or {}).get("members") or 1) for r in sel)
     spread = f"; bars: 5-95 % over {k} seed sets" if k > 1 else ""
     fig.suptitle(f"Speed and Hs trends of the vertical visor load (VALC106 Fig. 5.9 style){spread}")
-    fig.tight_layout()
+    _tight_layout(fig)
     return fig
