@@ -6,9 +6,9 @@ in place and no temporary behind. The finished file has the mode of an ordinary 
 set before the move).
 
 Every writer of the package goes through :func:`atomic_path` (or the helpers built on it,
-:func:`atomic_write_bytes`, :func:`atomic_write_text`, :func:`atomic_savefig`). The checks of an
-output folder (:func:`check_writable`, :func:`output_folder`) and of a figure path
-(:func:`check_figure_path`) are here too.
+:func:`atomic_write_bytes`, :func:`atomic_write_text`, :func:`atomic_savefig`; a figure's bytes:
+:func:`figure_bytes`). The checks of an output folder (:func:`check_writable`,
+:func:`output_folder`) and of a figure path (:func:`check_figure_path`) are here too.
 """
 from __future__ import annotations
 
@@ -21,8 +21,8 @@ from pathlib import Path
 
 from .errors import VisorInputError
 
-__all__ = ["atomic_path", "atomic_write_bytes", "atomic_write_text", "atomic_savefig", "current_umask",
-           "new_file_mode", "check_writable", "output_folder", "check_figure_path", "FIGURE_SUFFIXES"]
+__all__ = ["atomic_path", "atomic_write_bytes", "atomic_write_text", "atomic_savefig", "figure_bytes",
+           "current_umask", "new_file_mode", "check_writable", "output_folder", "check_figure_path", "FIGURE_SUFFIXES"]
 
 _UMASK_LOCK = threading.Lock()
 
@@ -95,11 +95,16 @@ def atomic_write_text(path, text: str, label: str | None = None) -> None:
     atomic_write_bytes(path, text.encode("utf-8"), label=label)
 
 
+def figure_bytes(fig, fmt: str = "png", dpi=110) -> bytes:
+    """The file of a matplotlib figure in the format ``fmt`` (a suffix without the dot), as bytes."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format=fmt, dpi=dpi)
+    return buf.getvalue()
+
+
 def atomic_savefig(fig, path, dpi=110, label: str | None = None) -> None:
     """Save a matplotlib figure to ``path`` atomically, in the format of its suffix (default PNG)."""
-    buf = io.BytesIO()
-    fig.savefig(buf, format=Path(path).suffix.lstrip(".") or "png", dpi=dpi)
-    atomic_write_bytes(path, buf.getvalue(), label=label)
+    atomic_write_bytes(path, figure_bytes(fig, Path(path).suffix.lstrip(".") or "png", dpi), label=label)
 
 
 def _probe_writable(folder: Path) -> None:

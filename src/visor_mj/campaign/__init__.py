@@ -57,6 +57,7 @@ from .io import (
     load_case_runs,
     load_case_windows,
     load_run,
+    open_case_windows,
     save_levels,
     save_run,
     save_windows,
@@ -89,7 +90,8 @@ _window_arrays = window_arrays
 __all__ = [
     "CASES_DIR", "FIGURE_OF_CASE", "CaseSpec", "case_specs", "read_case", "resolve_cases",
     "case_dir", "jsonable", "levels_config", "load_case_levels", "load_case_runs", "load_case_windows", "load_run",
-    "save_levels", "save_run", "save_windows", "table_5_1_rows", "window_arrays", "write_json", "write_tables",
+    "open_case_windows", "save_levels", "save_run", "save_windows", "table_5_1_rows", "window_arrays", "write_json",
+    "write_tables",
     "highest_window", "plot_distributions", "plot_exceedance", "plot_time_history", "plot_trends", "write_figures",
     "FORMAT_VERSION", "run_campaign", "run_case", "simulate_runs",
     "JSON_KEYS", "LEVEL_CHANNELS", "LEVEL_CHANNELS_ALL", "N_BOOT", "PROBS", "campaign_document", "channel_levels",

@@ -6,7 +6,7 @@ This module owns the formats of the output folder (layout in :mod:`visor_mj.camp
   (``min__<channel>``) of run r and its ``info_json`` (config, duration, events, metadata);
   :func:`save_run`, :func:`load_run`, :func:`load_case_runs`;
 * ``cases/<case>/windows_run<r>.nc``: the time series around the largest F_Z peaks
-  (:func:`save_windows`, :func:`load_case_windows`, :func:`window_arrays`);
+  (:func:`save_windows`, :func:`load_case_windows`, :func:`open_case_windows`, :func:`window_arrays`);
 * ``cases/<case>/levels.npz``: the level distributions (:func:`save_levels`, :func:`load_case_levels`);
 * JSON documents (:func:`jsonable`, :func:`write_json`);
 * ``table_5_1.csv/.md`` and ``table_4_2.csv/.md`` (:func:`table_5_1_rows`, :func:`write_tables`).
@@ -18,6 +18,7 @@ from __future__ import annotations
 import io
 import json
 import sys
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -27,8 +28,8 @@ from .cases import CaseSpec
 from .summary import PROBS, TRAILING_CHANNELS, pkey, split_unit
 
 __all__ = ["case_dir", "jsonable", "write_json", "save_run", "load_run", "load_case_runs", "save_windows",
-           "load_case_windows", "window_arrays", "levels_config", "save_levels", "load_case_levels",
-           "table_5_1_rows", "write_tables"]
+           "load_case_windows", "open_case_windows", "window_arrays", "levels_config", "save_levels",
+           "load_case_levels", "table_5_1_rows", "write_tables"]
 
 
 def case_dir(out, spec: CaseSpec) -> Path:
@@ -173,25 +174,58 @@ def save_windows(path: Path, res) -> None:
     atomic_write_bytes(path, bytes(data))
 
 
-def load_case_windows(out: Path, spec: CaseSpec):
-    """The saved windows of a case as a list of (run, xarray.Dataset)."""
+def _open_windows(path: Path, load: bool):
+    """The windows Dataset of ``path`` (the first netCDF engine that reads it), or None if none
+    does; ``load``: read into memory and the file closed, else opened lazily (the caller closes it)."""
     import xarray as xr
 
-    out_l = []
+    for eng in ("h5netcdf", "scipy", None):
+        try:
+            ds = xr.open_dataset(path, engine=eng)
+        except Exception:
+            continue
+        if not load:
+            return ds
+        try:
+            with ds:
+                return ds.load()
+        except Exception:
+            continue
+    return None
+
+
+def _case_windows(out: Path, spec: CaseSpec, load: bool) -> list:
+    """(run, Dataset) of every readable ``windows_run<r>.nc`` of a case, in run order (:func:`_open_windows`)."""
     files = sorted(case_dir(out, spec).glob("windows_run*.nc"), key=lambda p: _run_index(p, "windows_run"))
-    for p in files:
-        for eng in ("h5netcdf", "scipy", None):
-            try:
-                with xr.open_dataset(p, engine=eng) as ds:
-                    out_l.append((_run_index(p, "windows_run"), ds.load()))
-                break
-            except Exception:
-                continue
-    return out_l
+    opened = ((_run_index(p, "windows_run"), _open_windows(p, load)) for p in files)
+    return [(r, ds) for r, ds in opened if ds is not None]
 
 
-def window_arrays(ds, w):
-    """Series of window ``w`` of a windows Dataset: dict channel -> 1-D array (time in s)."""
+def load_case_windows(out: Path, spec: CaseSpec):
+    """The saved windows of a case as a list of (run, xarray.Dataset), read into memory."""
+    return _case_windows(out, spec, load=True)
+
+
+@contextmanager
+def open_case_windows(out: Path, spec: CaseSpec):
+    """The saved windows of a case as a list of (run, xarray.Dataset) opened lazily: a value is
+    read from its file when it is used (a figure needs a few series of one window of each run).
+    The files are closed on leaving the context."""
+    wins = _case_windows(out, spec, load=False)
+    try:
+        yield wins
+    finally:
+        for _, ds in wins:
+            ds.close()
+
+
+def window_arrays(ds, w, names=None):
+    """Series of window ``w`` of a windows Dataset: dict channel -> 1-D array (time in s).
+
+    ``names``: only these of its data variables (and the coordinates they have), the others not
+    read from a lazily opened file (:func:`open_case_windows`); None: all."""
+    if names is not None:
+        ds = ds[[k for k in names if k in ds.data_vars]]
     dw = ds.isel(window=w) if "window" in ds.dims else ds
     d = {k: np.asarray(dw[k].values, dtype=float) for k in dw.data_vars if dw[k].ndim == 1}
     for c in dw.coords:

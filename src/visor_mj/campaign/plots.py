@@ -9,15 +9,14 @@ Fig. 5.9). :func:`write_figures` draws them all from the files of :mod:`visor_mj
 from __future__ import annotations
 
 from collections.abc import Sequence
-from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 
 from .. import stats
-from ..fileio import atomic_savefig
+from ..fileio import atomic_write_bytes, figure_bytes
 from .cases import CaseSpec
-from .io import load_case_levels, load_case_runs, load_case_windows, window_arrays
+from .io import load_case_levels, load_case_runs, open_case_windows, window_arrays
 from .summary import PROBS
 
 __all__ = ["plot_exceedance", "write_figures", "highest_window", "plot_time_history", "plot_distributions",
@@ -44,17 +43,6 @@ def _tight_layout(fig) -> None:
     TightLayoutEngine(rect=None).execute(fig)
 
 
-@contextmanager
-def _mpl():
-    plt = _pyplot()
-    figs = []
-    try:
-        yield plt, figs
-    finally:
-        for f in figs:
-            plt.close(f)
-
-
 def plot_exceedance(ax, peaks, label, fit=True, color=None, unit="kN"):
     """One exceedance curve: per-encounter maxima, log P vs linear load (VALC106 Figs 5.4-5.8)."""
     x, P = stats.exceedance(peaks)
@@ -67,14 +55,14 @@ def plot_exceedance(ax, peaks, label, fit=True, color=None, unit="kN"):
     return line
 
 
-def _save(plt, figs: list, fig, path: Path, written: list) -> None:
-    """Write ``fig`` (nothing when it is None) to ``path`` atomically, close it, record the path."""
+def _png(plt, fig) -> bytes | None:
+    """The PNG file of ``fig`` as bytes (None when it is None); the figure is closed."""
     if fig is None:
-        return
-    figs.append(fig)                      # closed by _mpl if the write fails
-    atomic_savefig(fig, path, dpi=110)
-    plt.close(fig)
-    written.append(path)
+        return None
+    try:
+        return figure_bytes(fig, "png", dpi=110)
+    finally:
+        plt.close(fig)
 
 
 def _exceedance_figure(plt, fig_no: str, members: list[CaseSpec], runs_of: dict):
@@ -120,31 +108,35 @@ def _figure_jobs(cases: Sequence[CaseSpec], rows: list[dict], out: Path) -> list
 
 
 def _draw(plt, job, specs: dict, rows: list[dict], out: Path):
-    """Yield ``(path, figure or None)`` of one job (an App. 1 job also the per-run figures), each
-    figure drawn when the previous one has been taken, so that one is open at a time."""
+    """Yield ``(path, PNG bytes or None)`` of one job (an App. 1 job also the per-run figures),
+    each figure drawn when the previous one has been taken, so that one is open at a time."""
     path, kind, key = job
     if kind == "exceedance":
         members = [s for s in specs.values() if s.figure == key]
         runs_of = {s.name: load_case_runs(out, s) for s in members}
-        yield path, _exceedance_figure(plt, key, members, runs_of)
+        yield path, _png(plt, _exceedance_figure(plt, key, members, runs_of))
         return
     if kind == "trends":
-        yield path, plot_trends(plt, rows)
+        yield path, _png(plt, plot_trends(plt, rows))
         return
     s = specs[key]
     if kind == "app2":
         runs = load_case_runs(out, s)
-        yield path, (plot_distributions(plt, runs, s, load_case_levels(out, s)) if runs else None)
+        yield path, _png(plt, plot_distributions(plt, runs, s, load_case_levels(out, s)) if runs else None)
         return
-    wins = load_case_windows(out, s)
-    if not wins:
-        return
-    yield path, plot_time_history(plt, wins, s)
-    # VALC106 §4: "the highest positive load peak in every six hours long simulation has been
-    # analysed more closely": one App. 1 figure per run as well
-    if len(wins) > 1:
-        for run, ds in wins:
-            yield out / f"app1_{s.name}_run{run}.png", plot_time_history(plt, [(run, ds)], s)
+    with open_case_windows(out, s) as wins:   # of each run's file: F_Z, then its highest window's series
+        per_run = _highest_per_run(wins)
+        if not per_run:
+            return
+        best = max(per_run, key=lambda h: h[3])
+        png = _png(plt, _window_figure(plt, best, s))
+        yield path, png
+        # VALC106 §4: "the highest positive load peak in every six hours long simulation has been
+        # analysed more closely": one App. 1 figure per run as well. The case's figure is that of
+        # its highest run (the same window and title): the same bytes, drawn once.
+        if len(wins) > 1:
+            for h in per_run:
+                yield out / f"app1_{s.name}_run{h[0]}.png", png if h is best else _png(plt, _window_figure(plt, h, s))
 
 
 #: What the forked figure workers inherit (see write_figures).
@@ -152,11 +144,13 @@ _FORKED: dict = {}
 
 
 def _draw_and_save(i: int) -> list[Path]:
+    """Draw job ``i`` of :data:`_FORKED` and write its files atomically; returns their paths."""
     d = _FORKED
     written: list[Path] = []
-    with _mpl() as (plt, figs):
-        for path, fig in _draw(plt, d["jobs"][i], d["specs"], d["rows"], d["out"]):
-            _save(plt, figs, fig, path, written)
+    for path, png in _draw(_pyplot(), d["jobs"][i], d["specs"], d["rows"], d["out"]):
+        if png is not None:
+            atomic_write_bytes(path, png)
+            written.append(path)
     return written
 
 
@@ -185,47 +179,86 @@ def write_figures(cases: Sequence[CaseSpec], rows: list[dict], out: Path, worker
     return [p for w in done for p in w]
 
 
-def highest_window(wins) -> tuple[int, dict] | None:
-    """(run, series) of the window holding the largest F_Z over all runs."""
+def _run_highest(ds) -> tuple[int, float] | None:
+    """(window, largest F_Z) of the highest window of a windows Dataset (the first of equals),
+    None if it has no F_Z series; reads F_Z alone, once."""
+    if "fz_kN" not in ds.data_vars:
+        return None
+    fz = ds["fz_kN"]
+    if "window" in fz.dims:
+        a = np.asarray(fz.transpose("window", ...).values, dtype=float)
+    else:                                           # one series (for every window: the first)
+        a = np.asarray(fz.values, dtype=float)[None]
+    if a.ndim != 2:
+        return None
     best, best_v = None, -np.inf
-    for run, ds in wins:
-        nw = ds.sizes.get("window", 1)
-        for w in range(nw):
-            d = window_arrays(ds, w)
-            if "fz_kN" not in d:
-                continue
-            v = np.nanmax(d["fz_kN"])
-            if v > best_v:
-                best, best_v = (run, d), v
-    return best
+    for w, v in enumerate(np.nanmax(a, axis=1)):
+        if v > best_v:
+            best, best_v = w, v
+    return None if best is None else (best, best_v)
+
+
+def _highest_per_run(wins) -> list[tuple]:
+    """``(run, Dataset, window, largest F_Z)`` of the highest window of each run of ``wins``
+    (:func:`_run_highest`; the runs without F_Z left out), in the order of ``wins``."""
+    return [(run, ds, *h) for run, ds in wins if (h := _run_highest(ds)) is not None]
+
+
+def highest_window(wins, names=None) -> tuple[int, dict] | None:
+    """(run, series) of the window holding the largest F_Z over all runs (the first of equals).
+
+    F_Z of every window is read to choose, then the series of that one window (``names``: only
+    these, :func:`~visor_mj.campaign.io.window_arrays`): of a lazily opened Dataset
+    (:func:`~visor_mj.campaign.io.open_case_windows`) nothing more is read."""
+    best = max(_highest_per_run(wins), key=lambda h: h[3], default=None)   # max: the first of equals
+    return None if best is None else (best[0], window_arrays(best[1], best[2], names))
+
+
+#: The App. 1 series: (channel, label) of the upper panel (motions) and of the lower one (load
+#: components; "buoyancy": the sum of the two channels of _BUOYANCY).
+_APP1_MOTIONS = (("eta_m", "wave elevation at the visor η"),
+                 ("rel_motion_m", "relative motion ξr (eq. 5, without bow wave)"))
+_APP1_LOADS = (("f_radiation_kN", "radiation: added-mass inertia + damping (eq. 9)"),
+               ("f_inertia_kN", "rigid-body inertia −m_v a (eq. 8)"),
+               ("buoyancy", "buoyancy: hydrostatic + Froude–Krylov (eq. 11 + 14)"),
+               ("f_impact_kN", "slamming / impact (eq. 15)"),
+               ("f_steady_kN", "steady flow F_st"),
+               ("fz_kN", "total F_Z (eq. 7)"))
+_BUOYANCY = ("f_hydrostatic_kN", "f_froude_krylov_kN")
+#: The channels an App. 1 figure reads of its window.
+_APP1_CHANNELS = ("time_s", *(c for c, _ in _APP1_MOTIONS), *_BUOYANCY,
+                  *(c for c, _ in _APP1_LOADS if c != "buoyancy"))
 
 
 def plot_time_history(plt, wins, spec: CaseSpec):
-    """VALC106 App. 1 style: wave + relative motion (upper), load components (lower)."""
-    hw = highest_window(wins)
-    if hw is None:
-        return None
-    run, d = hw
+    """VALC106 App. 1 style: wave + relative motion (upper), load components (lower), of the
+    highest window of ``wins`` (:func:`highest_window`); None if no window has F_Z."""
+    hw = highest_window(wins, _APP1_CHANNELS)
+    return None if hw is None else _time_history_figure(plt, *hw, spec)
+
+
+def _window_figure(plt, h: tuple, spec: CaseSpec):
+    """The App. 1 figure of the window of ``h``, a ``(run, Dataset, window, F_Z)`` of
+    :func:`_highest_per_run`: what :func:`plot_time_history` draws of that run alone."""
+    run, ds, w, _ = h
+    return _time_history_figure(plt, run, window_arrays(ds, w, _APP1_CHANNELS), spec)
+
+
+def _time_history_figure(plt, run: int, d: dict, spec: CaseSpec):
+    """The App. 1 figure of the window series ``d`` of run ``run`` (:func:`plot_time_history`)."""
     t = d["time_s"]
     i = int(np.nanargmax(d["fz_kN"]))
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
-    for c, lab in (("eta_m", "wave elevation at the visor η"),
-                   ("rel_motion_m", "relative motion ξr (eq. 5, without bow wave)")):
+    for c, lab in _APP1_MOTIONS:
         if c in d:
             a1.plot(t, d[c], label=lab)
     a1.axhline(0, color="0.5", lw=0.6)
     a1.set_ylabel("[m]")
     a1.legend(fontsize=8, loc="upper left")
-    comp = [("f_radiation_kN", "radiation: added-mass inertia + damping (eq. 9)"),
-            ("f_inertia_kN", "rigid-body inertia −m_v a (eq. 8)"),
-            ("buoyancy", "buoyancy: hydrostatic + Froude–Krylov (eq. 11 + 14)"),
-            ("f_impact_kN", "slamming / impact (eq. 15)"),
-            ("f_steady_kN", "steady flow F_st"),
-            ("fz_kN", "total F_Z (eq. 7)")]
-    for c, lab in comp:
+    for c, lab in _APP1_LOADS:
         if c == "buoyancy":
-            if "f_hydrostatic_kN" in d and "f_froude_krylov_kN" in d:
-                a2.plot(t, d["f_hydrostatic_kN"] + d["f_froude_krylov_kN"], label=lab)
+            if all(b in d for b in _BUOYANCY):
+                a2.plot(t, d[_BUOYANCY[0]] + d[_BUOYANCY[1]], label=lab)
         elif c in d:
             a2.plot(t, d[c], label=lab, lw=2 if c == "fz_kN" else 1.2,
                     color="k" if c == "fz_kN" else None)
