@@ -183,6 +183,30 @@ def test_figures_number_the_runs_from_zero_like_the_files_and_seeds(two_cases):
             plt.close(f)
 
 
+def test_highest_window_of_lazily_opened_windows_is_that_of_the_loaded_ones(tmp_path, two_cases):
+    """The App. 1 figures open the windows files lazily and read F_Z, then the drawn series of one
+    window (``names``): the same run, window and values as from the files read whole; of equal
+    peaks the first (run 0's window 1, before run 1's windows 0 and 2)."""
+    spec = two_cases[0]
+    cdir = campaign.case_dir(tmp_path, spec)
+    cdir.mkdir(parents=True)
+    t = np.arange(0.0, 10.0, 0.5)
+    for r, peaks in enumerate(([1.0, 3.0, 2.0], [3.0, 0.5, 3.0])):
+        fz = np.array([p * np.sin(t / 10 * np.pi) for p in peaks])
+        ds = xr.Dataset({"fz_kN": (("window", "sample"), fz), "eta_m": (("window", "sample"), fz / 100),
+                         "heave_m": (("window", "sample"), -fz)},
+                        coords={"time_s": (("window", "sample"), np.array([t + 100 * w for w in range(3)]))})
+        campaign.save_windows(cdir / f"windows_run{r}.nc", FakeResult({}, ds, [], {}))
+    whole = campaign.highest_window(campaign.load_case_windows(tmp_path, spec))
+    with campaign.open_case_windows(tmp_path, spec) as wins:
+        lazy = campaign.highest_window(wins, names=("fz_kN", "eta_m"))
+    assert whole[0] == lazy[0] == 0
+    np.testing.assert_array_equal(lazy[1]["time_s"], t + 100)
+    assert set(lazy[1]) == {"fz_kN", "eta_m", "time_s"} and "heave_m" in whole[1]
+    for k, v in lazy[1].items():
+        np.testing.assert_array_equal(v, whole[1][k])
+
+
 def test_interrupted_campaign_resumes_and_leaves_no_partial_files(tmp_path, two_cases):
     out = tmp_path / "out"
     sim = FakeSim(fail_at=8)            # dies during case 2, run 3
