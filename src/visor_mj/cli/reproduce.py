@@ -37,9 +37,9 @@ def register(subparsers) -> None:
     p.add_argument("--list", action="store_true", help="list the cases and exit")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     p.add_argument("--workers", type=int, default=None, metavar="N",
-                   help="worker processes per case for its runs, forked from one prepared simulator "
-                        "(threads on other systems than Linux); same results bit for bit "
-                        "(default: the cores this process may use)")
+                   help="worker processes for every run of every case, one pool forked once, and for the "
+                        "figures (on other systems than Linux: case after case, each case's runs on N "
+                        "threads); same results bit for bit (default: the cores this process may use)")
     p.add_argument("--ensemble", type=int, default=1, metavar="K",
                    help="also run every case on K-1 further independent seed sets and add the 5-95 %% "
                         "spread of its levels over the K sets (the draw of the sea) to the tables and the "

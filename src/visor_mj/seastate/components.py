@@ -145,8 +145,9 @@ def draw_components(spectrum="jonswap", hs: float = 4.0, t0: float | None = 8.0,
         t0 = require_positive("t0", t0)
         check_sea_steepness(hs, t0)
     S, name = _spectrum_callable(spectrum, hs, t0, gamma)
+    named = (name, hs, t0, gamma) if isinstance(spectrum, str) else None
     if omega_min is None:
-        omega_min = lower_cutoff(S, omega_max, tail)
+        omega_min = _named_lower_cutoff(*named, omega_max, tail) if named else lower_cutoff(S, omega_max, tail)
     omega_min = require_positive("omega_min", omega_min)
     if omega_min >= omega_max:
         raise VisorInputError(
@@ -185,15 +186,32 @@ def draw_components(spectrum="jonswap", hs: float = 4.0, t0: float | None = 8.0,
         v = rng.uniform(0.0, 1.0, size=n)
         strata = rng.permutation(n)
         direction = spreading_quantile((strata + v) / n, spreading_s)
-    m0 = spectral_moment(S, 0, 1e-3, max(20.0, 4 * omega_max))
-    w_in = np.linspace(omega_min, omega_max, 20001)
-    frac = float(integrate.trapezoid(S(w_in), w_in) / m0) if m0 > 0 else 0.0
+    frac = _named_m0_fraction(*named, omega_min, omega_max) if named else _m0_fraction(S, omega_min, omega_max)
     return WaveComponents(omega=omega, amp=amp, phase=phase, domega=dw, bands=bands, hs=hs,
                           spectrum_name=name, seed=seed, m0_fraction=frac,
                           meta={"t0": t0, "omega_min": omega_min, "omega_max": omega_max, "tail": tail,
                                 "gamma": gamma if name == "jonswap" else None,
                                 "spreading": spreading, "spreading_s": spreading_s if spreading != "none" else None},
                           direction=direction, discretisation=discretisation)
+
+
+def _m0_fraction(S, omega_min: float, omega_max: float) -> float:
+    """The share of the variance of the spectrum ``S`` between the cut-offs."""
+    m0 = spectral_moment(S, 0, 1e-3, max(20.0, 4 * omega_max))
+    w_in = np.linspace(omega_min, omega_max, 20001)
+    return float(integrate.trapezoid(S(w_in), w_in) / m0) if m0 > 0 else 0.0
+
+
+# The seed-independent integrals of a named spectrum, once per process for each sea (they take
+# about 0.05 s, as long as a tenth of a 6 h run): the same numbers as computed afresh.
+@lru_cache(maxsize=64)
+def _named_lower_cutoff(name: str, hs, t0, gamma, omega_max: float, tail: float) -> float:
+    return lower_cutoff(_spectrum_callable(name, hs, t0, gamma)[0], omega_max, tail)
+
+
+@lru_cache(maxsize=64)
+def _named_m0_fraction(name: str, hs, t0, gamma, omega_min: float, omega_max: float) -> float:
+    return _m0_fraction(_spectrum_callable(name, hs, t0, gamma)[0], omega_min, omega_max)
 
 
 def draw_sea(sea, seed: int) -> WaveComponents:
