@@ -15,7 +15,7 @@ from ..attributes import annotate
 from ..scenario import CHANNELS
 from .records import Kinematics, Reactions
 
-__all__ = ["channels", "channel_names", "feed", "choose_windows", "windows_dataset", "series_dataset"]
+__all__ = ["ChannelBlock", "channels", "channel_names", "feed", "choose_windows", "windows_dataset", "series_dataset"]
 
 
 class _Peaks:
@@ -44,11 +44,14 @@ class _Peaks:
         n = eta.size
         if n == 0:
             return
-        if self._buf is None or self._buf.shape[1] < n:
-            self._buf = np.empty((self.nc, n))
-        A = self._buf[:, :n]
-        for i, c in enumerate(cols):
-            A[i] = c
+        if isinstance(cols, np.ndarray) and cols.shape == (self.nc, n):
+            A = cols                           # the channels as rows already (a ChannelBlock)
+        else:
+            if self._buf is None or self._buf.shape[1] < n:
+                self._buf = np.empty((self.nc, n))
+            A = self._buf[:, :n]
+            for i, c in enumerate(cols):
+                A[i] = c
         prev = np.empty(n)
         prev[0] = self._last
         prev[1:] = eta[:-1]
@@ -127,43 +130,68 @@ def channel_names(output):
 
 
 def feed(acc, ch, full):
-    """One chunk of channels ``ch`` into the peaks ``acc`` (and, float32, into ``full``)."""
-    acc.update(ch["eta_m"], [ch[c] for c in acc.names], ch["time_s"])
+    """One chunk of channels ``ch`` into the peaks ``acc`` (and, float32, into ``full``); a
+    :class:`ChannelBlock` of the peaks' channel order is read as it is, without a copy."""
+    stack = ch.stack if isinstance(ch, ChannelBlock) and ch.order == acc.names else None
+    acc.update(ch["eta_m"], [ch[c] for c in acc.names] if stack is None else stack, ch["time_s"])
     if full is not None:
         full.append({c: np.asarray(ch[c], np.float32) for c in ch})
 
 
-def channels(kin: Kinematics, ld, f_locks, r: Reactions, m_open, theta, inertia, lock_names):
+class ChannelBlock(dict):
+    """The channels of one chunk (name -> array), those of ``order`` the rows of one
+    ``(len(order), n)`` array ``stack`` (which the per-encounter peaks read as they are)."""
+
+    order: list
+    stack: np.ndarray
+
+
+def channels(kin: Kinematics, ld, f_locks, r: Reactions, m_open, theta, inertia, lock_names, order=None):
     """The output channels (names and units: :data:`visor_mj.scenario.CHANNELS`).
 
     ``r``: the reactions on the visor (:class:`Reactions`); ``inertia``: the visor's inertial
     force −m a_COM (x, z), N. Reactions are reported as loads on the hull (minus the reaction on
-    the visor), so that hinge + locks + seat = hydrodynamic load + weight + inertia at every sample."""
+    the visor), so that hinge + locks + seat = hydrodynamic load + weight + inertia at every sample.
+
+    ``order`` (the names of a :class:`_Peaks`): only these channels, written into the rows of one
+    new array, returned as a :class:`ChannelBlock` (the same numbers: each channel is its SI
+    array, or that array divided by ±1000, either way)."""
     hx, hz = r.hinge_x, r.hinge_z
-    ch = {
-        "time_s": kin.t, "eta_m": kin.incident[0], "heave_m": kin.heave[0], "pitch_rad": kin.pitch[0],
-        "rel_motion_m": ld["rel_motion"], "rel_velocity_mps": ld["rel_velocity"],
-        "rel_accel_mps2": ld["rel_accel"], "draught_m": ld["draught"],
-        "f_inertia_kN": ld["f_inertia"] / 1e3, "f_radiation_kN": ld["f_radiation"] / 1e3,
-        "f_hydrostatic_kN": ld["f_hydrostatic"] / 1e3, "f_froude_krylov_kN": ld["f_froude_krylov"] / 1e3,
-        "f_impact_kN": ld["f_impact"] / 1e3, "f_steady_kN": ld["f_steady"] / 1e3,
-        "f_weight_kN": ld["f_weight"] / 1e3, "fz_kN": ld["fz"] / 1e3, "fx_kN": ld["fx"] / 1e3,
-        # load on the hull at the hinge = − reaction on the visor
-        "hinge_fx_kN": -hx / 1e3, "hinge_fz_kN": -hz / 1e3,
+    # name: (array, divisor or None); a load on the hull is the reaction on the visor over −1000
+    src = {
+        "time_s": (kin.t, None), "eta_m": (kin.incident[0], None), "heave_m": (kin.heave[0], None),
+        "pitch_rad": (kin.pitch[0], None), "rel_motion_m": (ld["rel_motion"], None),
+        "rel_velocity_mps": (ld["rel_velocity"], None), "rel_accel_mps2": (ld["rel_accel"], None),
+        "draught_m": (ld["draught"], None),
+        "f_inertia_kN": (ld["f_inertia"], 1e3), "f_radiation_kN": (ld["f_radiation"], 1e3),
+        "f_hydrostatic_kN": (ld["f_hydrostatic"], 1e3), "f_froude_krylov_kN": (ld["f_froude_krylov"], 1e3),
+        "f_impact_kN": (ld["f_impact"], 1e3), "f_steady_kN": (ld["f_steady"], 1e3),
+        "f_weight_kN": (ld["f_weight"], 1e3), "fz_kN": (ld["fz"], 1e3), "fx_kN": (ld["fx"], 1e3),
+        "hinge_fx_kN": (hx, -1e3), "hinge_fz_kN": (hz, -1e3),
     }
     for j, name in enumerate(lock_names):
-        ch[f"lock_{name}_kN"] = f_locks[:, j] / 1e3
-    ch["hydro_fz_kN"] = ld["fz_hydro"] / 1e3
-    ch["locks_fx_kN"] = -r.locks_x / 1e3
-    ch["locks_fz_kN"] = -r.locks_z / 1e3
-    ch["seat_kN"] = r.seat / 1e3
-    ch["seat_fx_kN"] = r.seat_x / 1e3
-    ch["seat_fz_kN"] = r.seat_z / 1e3
-    ch["visor_inertia_fx_kN"] = inertia[0] / 1e3
-    ch["visor_inertia_fz_kN"] = inertia[1] / 1e3
-    ch["opening_moment_kNm"] = m_open / 1e3
-    ch["opening_angle_deg"] = np.degrees(theta) if np.ndim(theta) else np.full(kin.t.shape, np.degrees(theta))
-    return ch
+        src[f"lock_{name}_kN"] = (f_locks[:, j], 1e3)
+    src.update({
+        "hydro_fz_kN": (ld["fz_hydro"], 1e3), "locks_fx_kN": (r.locks_x, -1e3), "locks_fz_kN": (r.locks_z, -1e3),
+        "seat_kN": (r.seat, 1e3), "seat_fx_kN": (r.seat_x, 1e3), "seat_fz_kN": (r.seat_z, 1e3),
+        "visor_inertia_fx_kN": (inertia[0], 1e3), "visor_inertia_fz_kN": (inertia[1], 1e3),
+        "opening_moment_kNm": (m_open, 1e3),
+        "opening_angle_deg": ((np.degrees(theta) if np.ndim(theta) else np.full(kin.t.shape, np.degrees(theta))),
+                              None),
+    })
+    if order is None:
+        return {c: (a if d is None else a / d) for c, (a, d) in src.items()}
+    block = ChannelBlock()
+    block.order = list(order)
+    block.stack = np.empty((len(block.order), kin.t.size))
+    for row, c in zip(block.stack, block.order):
+        a, d = src[c]
+        if d is None:
+            row[...] = a
+        else:
+            np.divide(a, d, out=row)
+        block[c] = row
+    return block
 
 
 def choose_windows(fz_peaks, ptimes, nwin: int, w: float, post=None):

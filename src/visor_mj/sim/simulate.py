@@ -317,15 +317,15 @@ class Simulator(Plant):
         return self.step_loop(kin0, chunks, self.loads, t_start)
 
     # ------------------------------------------------------------------ channels
-    def channels(self, kin: Kinematics, ld, f_locks, r: Reactions, m_open, theta, inertia=None):
-        """The output channels (:func:`visor_mj.sim.observers.channels`); ``inertia`` defaults to
-        that of the locked visor on the prescribed hull, −m a_COM."""
+    def channels(self, kin: Kinematics, ld, f_locks, r: Reactions, m_open, theta, inertia=None, order=None):
+        """The output channels (:func:`visor_mj.sim.observers.channels`; ``order``: only those, as
+        one block); ``inertia`` defaults to that of the locked visor on the prescribed hull, −m a_COM."""
         if inertia is None:
             acx, acz = self.com_accel(kin)
             inertia = (-self.mass * acx, -self.mass * acz)
-        return observers.channels(kin, ld, f_locks, r, m_open, theta, inertia, self.info.lock_names)
+        return observers.channels(kin, ld, f_locks, r, m_open, theta, inertia, self.info.lock_names, order)
 
-    def _chunk_channels(self, kins, method, active, events):
+    def _chunk_channels(self, kins, method, active, events, order=None):
         """Channels for consecutive chunks. Returns (list of channel dicts, active, failure or None)."""
         lds = [self.loads(k) for k in kins]
         if method == "exact":
@@ -337,7 +337,7 @@ class Simulator(Plant):
             f, active, res, i_fail = locks.split(self.info, Frx, Frz, mo, ct, st, active, k.t, events)
             locks.log_hinge_exceedance(res, i_fail, k.t, self.hinge_capacity, events)
             inertia = None if acc is None else (-self.mass * acc[0], -self.mass * acc[1])
-            ch = self.channels(k, ld, f, res, mo, th, inertia)
+            ch = self.channels(k, ld, f, res, mo, th, inertia, order)
             if i_fail is not None:
                 out.append({c: np.asarray(v)[:i_fail] for c, v in ch.items()})
                 return out, active, (k, ld, i_fail)
@@ -392,7 +392,7 @@ class Simulator(Plant):
                     break
             if not kins:
                 break
-            out, active, failure = self._chunk_channels(kins, method, active, events)
+            out, active, failure = self._chunk_channels(kins, method, active, events, acc.names)
             for ch in out:
                 self._feed(acc, ch, full)
             if bar is not None:
