@@ -75,3 +75,33 @@ def test_a_simulator_for_another_scenario_runs_as_one_made_for_it():
     assert sim.sc is sc                                     # the original is left as it was
     with pytest.raises(VisorInputError, match="differs from"):
         sim.for_scenario(sc.with_(sea={"hs": 5.0}))
+
+
+@pytest.mark.slow
+def test_a_ctrl_c_stops_the_pooled_campaign_in_one_line_and_it_resumes(tmp_path):
+    """Ctrl-C reaches the whole process group: the parent says so in one line (exit 130), the
+    workers leave without tracebacks or temporary files, and the next call resumes the runs."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "visor_mj", "reproduce", "--cases", "1", "--hours-per-run", "6", "--runs", "6",
+           "--workers", "2", "--no-figures", "--quiet", "--out", str(out)]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
+    cdir = out / "cases" / "01_head15_hs4.0_t8.0"
+    t0 = time.monotonic()
+    while not list(cdir.glob("run*.npz")) and p.poll() is None and time.monotonic() - t0 < 120:
+        time.sleep(0.05)
+    assert p.poll() is None, "the campaign ended before it could be interrupted"
+    os.killpg(p.pid, signal.SIGINT)
+    text = p.communicate(timeout=120)[0].decode()
+    assert p.returncode == 130, text
+    assert text.strip().splitlines() == ["visor-mj: interrupted"], text
+    assert not [f for f in out.rglob("*") if f.name.startswith(".")]
+    done = sorted(f.name for f in cdir.glob("run*.npz"))
+    assert 1 <= len(done) < 6
+    assert subprocess.run(cmd, capture_output=True).returncode == 0
+    assert len(list(cdir.glob("run*.npz"))) == 6 and (cdir / "summary.json").exists()

@@ -1,6 +1,6 @@
 """How the work uses the cores: the worker count and one BLAS thread per process.
 
-This module owns three execution choices, not physics:
+This module owns four execution choices, not physics:
 
 - :func:`default_workers`: the number of cores this process may use (the default ``--workers``
   of ``reproduce`` and ``sweep``);
@@ -11,14 +11,15 @@ This module owns three execution choices, not physics:
   about 20 ms with the default threads and 2-7 ms with one (load average 7). The results are the
   same bit for bit: the threads split the rows of the product, not its sums (the campaign tables
   and summaries were compared to the last digit);
-- :func:`counted`: the one progress bar of results coming back from worker processes.
+- :func:`counted`: the one progress bar of results coming back from worker processes;
+- :func:`fork_pool`: the pool of forked worker processes, which leave a Ctrl-C to the parent.
 """
 from __future__ import annotations
 
 import os
 from contextlib import contextmanager
 
-__all__ = ["default_workers", "single_blas_thread", "counted"]
+__all__ = ["default_workers", "single_blas_thread", "counted", "fork_pool"]
 
 
 def default_workers() -> int:
@@ -54,3 +55,23 @@ def counted(results, total: int, desc: str, progress: bool, unit: str = "run"):
     finally:
         if bar is not None:
             bar.close()
+
+
+def _exit_on_interrupt(signum, frame):      # pragma: no cover - runs in a worker process
+    raise SystemExit(130)
+
+
+def _worker_init():                         # pragma: no cover - runs in a worker process
+    import signal
+
+    signal.signal(signal.SIGINT, _exit_on_interrupt)
+
+
+def fork_pool(processes: int):
+    """A ``multiprocessing`` pool of ``processes`` workers forked from this process (Linux).
+
+    A Ctrl-C reaches the whole process group: each worker then leaves quietly (its files' temporary
+    names removed as it unwinds, no traceback of its own) and this process reports the interrupt."""
+    import multiprocessing as mp
+
+    return mp.get_context("fork").Pool(processes, initializer=_worker_init)

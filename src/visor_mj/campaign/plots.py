@@ -15,6 +15,7 @@ import numpy as np
 
 from .. import stats
 from ..fileio import atomic_write_bytes, figure_bytes
+from ..parallel import fork_pool
 from .cases import CaseSpec
 from .io import load_case_levels, load_case_runs, open_case_windows, window_arrays
 from .summary import PROBS
@@ -170,7 +171,7 @@ def write_figures(cases: Sequence[CaseSpec], rows: list[dict], out: Path, worker
         n = len(_FORKED["jobs"])
         if workers > 1 and n > 1 and "fork" in mp.get_all_start_methods():
             _pyplot()                               # imported once, before the fork
-            with mp.get_context("fork").Pool(min(workers, n)) as pool:
+            with fork_pool(min(workers, n)) as pool:
                 done = pool.map(_draw_and_save, range(n), chunksize=1)
         else:
             done = [_draw_and_save(i) for i in range(n)]

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 
-from ..parallel import counted
+from ..parallel import counted, fork_pool
 from .plan import CasePlan, finish_case, run_one
 from .summary import N_BOOT
 
@@ -73,8 +73,6 @@ def run_cases(plans: Sequence[CasePlan], workers: int, progress: bool = True, n_
 
     One progress bar counts the simulations of the whole campaign. An error in a job (a bad
     scenario) stops the campaign with that error; the runs finished until then are saved."""
-    import multiprocessing as mp
-
     plans = list(plans)
     jobs = _jobs(plans)
     left = [p.jobs for p in plans]
@@ -82,7 +80,7 @@ def run_cases(plans: Sequence[CasePlan], workers: int, progress: bool = True, n_
     if jobs:
         _FORKED.update(plans=plans, sims={})
         try:
-            with mp.get_context("fork").Pool(min(workers, len(jobs))) as pool:
+            with fork_pool(min(workers, len(jobs))) as pool:
                 done = pool.imap_unordered(_job, jobs)
                 for (kind, ci, i), rec in counted(done, len(jobs), f"campaign ({workers} processes)", progress):
                     p = plans[ci]

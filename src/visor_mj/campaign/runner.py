@@ -18,7 +18,7 @@ from pathlib import Path
 
 from ..errors import VisorInputError
 from ..fileio import check_writable
-from ..parallel import counted
+from ..parallel import counted, fork_pool
 from ..provenance import versions
 from .cases import CaseSpec
 from .io import write_json, write_tables
@@ -78,7 +78,6 @@ def simulate_runs(scenario, runs: Sequence[int], workers: int = 1, progress: boo
     ``"thread"``: a thread pool in this process (the default elsewhere; macOS can fork, but its
     system libraries may not survive it, so ask for ``"process"`` there explicitly).
     """
-    import multiprocessing as mp
 
     runs = list(runs)
     backend = _check_backend(workers, backend)
@@ -101,7 +100,7 @@ def simulate_runs(scenario, runs: Sequence[int], workers: int = 1, progress: boo
     if backend == "process":
         _FORKED.update(sim=sim, scenario=scenario)
         try:
-            with mp.get_context("fork").Pool(n) as pool:
+            with fork_pool(n) as pool:
                 yield from counted(zip(runs, pool.imap(_forked_run, runs)), len(runs), desc, progress)
         finally:
             _FORKED.clear()
