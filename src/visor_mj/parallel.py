@@ -57,21 +57,24 @@ def counted(results, total: int, desc: str, progress: bool, unit: str = "run"):
             bar.close()
 
 
-def _exit_on_interrupt(signum, frame):      # pragma: no cover - runs in a worker process
-    raise SystemExit(130)
+def _exit_on_terminate(signum, frame):      # pragma: no cover - runs in a worker process
+    raise SystemExit(143)
 
 
 def _worker_init():                         # pragma: no cover - runs in a worker process
     import signal
 
-    signal.signal(signal.SIGINT, _exit_on_interrupt)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)           # the parent stops the pool
+    signal.signal(signal.SIGTERM, _exit_on_terminate)      # and its terminate() unwinds each worker
 
 
 def fork_pool(processes: int):
     """A ``multiprocessing`` pool of ``processes`` workers forked from this process (Linux).
 
-    A Ctrl-C reaches the whole process group: each worker then leaves quietly (its files' temporary
-    names removed as it unwinds, no traceback of its own) and this process reports the interrupt."""
+    A Ctrl-C reaches the whole process group. The workers ignore it: this process gets the
+    interrupt, reports it, and its pool's ``terminate()`` ends each worker (SIGTERM, on which a worker
+    unwinds: the temporary names of its files are removed, no traceback). A worker that died of
+    the Ctrl-C itself would be replaced by the pool while it is being stopped, which can hang it."""
     import multiprocessing as mp
 
     return mp.get_context("fork").Pool(processes, initializer=_worker_init)

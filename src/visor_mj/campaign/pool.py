@@ -76,21 +76,30 @@ def run_cases(plans: Sequence[CasePlan], workers: int, progress: bool = True, n_
     plans = list(plans)
     jobs = _jobs(plans)
     left = [p.jobs for p in plans]
-    rows: list = [finish_case(p, n_boot, volume_fn) if n == 0 else None for p, n in zip(plans, left)]
-    if jobs:
-        _FORKED.update(plans=plans, sims={})
-        try:
-            with fork_pool(min(workers, len(jobs))) as pool:
-                done = pool.imap_unordered(_job, jobs)
-                for (kind, ci, i), rec in counted(done, len(jobs), f"campaign ({workers} processes)", progress):
-                    p = plans[ci]
-                    if kind == "run":
-                        p.records[i] = rec
-                    elif kind == "member":
-                        p.members.records[i] = rec
-                    left[ci] -= 1
-                    if left[ci] == 0:
-                        rows[ci] = finish_case(p, n_boot, volume_fn)
-        finally:
-            _FORKED.clear()
+    rows: list = [None] * len(plans)
+
+    def finish_ready():      # the cases with nothing to run: summarised while the workers run
+        for ci, p in enumerate(plans):
+            if left[ci] == 0 and rows[ci] is None:
+                rows[ci] = finish_case(p, n_boot, volume_fn)
+
+    if not jobs:
+        finish_ready()
+        return rows
+    _FORKED.update(plans=plans, sims={})
+    try:
+        with fork_pool(min(workers, len(jobs))) as pool:
+            done = pool.imap_unordered(_job, jobs)
+            finish_ready()
+            for (kind, ci, i), rec in counted(done, len(jobs), f"campaign ({workers} processes)", progress):
+                p = plans[ci]
+                if kind == "run":
+                    p.records[i] = rec
+                elif kind == "member":
+                    p.members.records[i] = rec
+                left[ci] -= 1
+                if left[ci] == 0:
+                    rows[ci] = finish_case(p, n_boot, volume_fn)
+    finally:
+        _FORKED.clear()
     return rows
