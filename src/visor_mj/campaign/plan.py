@@ -151,8 +151,10 @@ def plan_case(spec: CaseSpec, out: Path, hours: float | None = None, runs: int |
     config = run_config(spec, hours, physics)
     plan = CasePlan(spec, cdir, config, hours, runs, ensemble)
 
-    def scenario():
-        return loader(spec, hours, runs) if loader else runs_scenario(spec, hours, runs, physics)
+    def scenario():                  # read once, when something is to be run
+        if plan.scenario is None:
+            plan.scenario = loader(spec, hours, runs) if loader else runs_scenario(spec, hours, runs, physics)
+        return plan.scenario
 
     want_levels = bool(levels_hours) and loader is None
     sfile = cdir / "summary.json"
@@ -160,8 +162,7 @@ def plan_case(spec: CaseSpec, out: Path, hours: float | None = None, runs: int |
     if done is not None:
         log(f"{spec.name}: finished earlier, loaded from {sfile}")
         if want_levels and not (cdir / "levels.npz").exists():
-            plan.scenario = scenario()
-            plan.levels = levels_scenario(plan.scenario, min(levels_hours, hours))
+            plan.levels = levels_scenario(scenario(), min(levels_hours, hours))
         if ensemble == 1:
             done.pop("ensemble", None)      # the tables show what was asked for
             plan.done = done
@@ -173,7 +174,7 @@ def plan_case(spec: CaseSpec, out: Path, hours: float | None = None, runs: int |
         if all(d is not None for d in records):
             plan.done = done
             plan.records = dict(enumerate(records))
-            plan.scenario = scenario()
+            scenario()
             plan.members = _members(plan, log)
             return plan
         log(f"{spec.name}: a run file is missing or unreadable; its runs are made again for the ensemble")
@@ -186,10 +187,10 @@ def plan_case(spec: CaseSpec, out: Path, hours: float | None = None, runs: int |
         else:
             plan.todo.append(r)
     need_levels = want_levels and levels_config(cdir / "levels.npz") != config
-    if plan.todo or ensemble > 1 or need_levels:
-        plan.scenario = scenario()
+    if plan.todo or ensemble > 1:
+        scenario()
     if need_levels:
-        plan.levels = levels_scenario(plan.scenario, min(levels_hours, hours))
+        plan.levels = levels_scenario(scenario(), min(levels_hours, hours))
     if ensemble > 1:
         plan.members = _members(plan, log)
     return plan

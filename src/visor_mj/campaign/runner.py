@@ -128,18 +128,28 @@ def _visor_volume_fn():
 
 def _simulate_plan(plan: CasePlan, simulate: Callable | None, workers: int, progress: bool) -> None:
     """Simulate and store what ``plan`` still needs, in this process (``workers`` > 1: the runs on
-    that many workers, :func:`simulate_runs`; only with the default simulator)."""
-    if plan.todo:
-        if simulate is None:
-            results = simulate_runs(plan.scenario, plan.todo, workers=workers, progress=progress)
-        else:
-            results = ((r, simulate(plan.scenario, run=r, progress=progress)) for r in plan.todo)
-        for r, res in results:  # each run is saved as soon as it is done (resume)
-            plan.store_run(r, res)
+    that many workers, :func:`simulate_runs`). With the default simulator the runs, the
+    level-distribution run and the member runs share one prepared Simulator
+    (:meth:`~visor_mj.sim.Simulator.for_scenario`), as on the campaign's pool."""
+    if simulate is not None:         # a given simulator (no ensemble: run_case refuses it)
+        for r in plan.todo:          # each run is saved as soon as it is done (resume)
+            plan.store_run(r, simulate(plan.scenario, run=r, progress=progress))
+        if plan.levels is not None:
+            plan.store_levels(simulate(plan.levels, run=0, progress=False))
+        return
+    if not plan.jobs:
+        return
+    from ..sim import Simulator
+
+    sim = Simulator.from_scenario(plan.scenario)
+    for r, res in simulate_runs(plan.scenario, plan.todo, workers=workers, progress=progress, simulator=sim):
+        plan.store_run(r, res)
     if plan.levels is not None:
-        plan.store_levels((simulate or _default_simulate())(plan.levels, run=0, progress=False))
+        plan.store_levels(run_one(sim.for_scenario(plan.levels), plan.levels, 0, False))
     if plan.members is not None and plan.members.todo:
-        for i, res in simulate_runs(plan.members.scenario, plan.members.todo, workers=workers, progress=progress):
+        msc = plan.members.scenario
+        for i, res in simulate_runs(msc, plan.members.todo, workers=workers, progress=progress,
+                                    simulator=sim.for_scenario(msc)):
             plan.store_member(i, res)
 
 
