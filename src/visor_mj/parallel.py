@@ -12,7 +12,8 @@ This module owns four execution choices, not physics:
   same bit for bit: the threads split the rows of the product, not its sums (the campaign tables
   and summaries were compared to the last digit);
 - :func:`counted`: the one progress bar of results coming back from worker processes;
-- :func:`fork_pool`: the pool of forked worker processes, which leave a Ctrl-C to the parent.
+- :func:`fork_pool`: the pool of forked worker processes, which leave a Ctrl-C to the parent and
+  are stopped without a signal when their work is done.
 """
 from __future__ import annotations
 
@@ -68,13 +69,59 @@ def _worker_init():                         # pragma: no cover - runs in a worke
     signal.signal(signal.SIGTERM, _exit_on_terminate)      # and its terminate() unwinds each worker
 
 
+@contextmanager
 def fork_pool(processes: int):
-    """A ``multiprocessing`` pool of ``processes`` workers forked from this process (Linux).
+    """A ``multiprocessing`` pool of ``processes`` workers forked from this process (Linux), as a
+    context: on a normal exit the pool is closed and joined (each worker takes the end-of-work
+    sentinel and exits; no signal is sent), on an exception or a Ctrl-C it is terminated.
 
     A Ctrl-C reaches the whole process group. The workers ignore it: this process gets the
-    interrupt, reports it, and its pool's ``terminate()`` ends each worker (SIGTERM, on which a worker
-    unwinds: the temporary names of its files are removed, no traceback). A worker that died of
+    interrupt, reports it, and terminates the pool, whose SIGTERM makes each worker unwind (the
+    temporary names of its files are removed, no traceback). A worker that takes its SIGTERM just
+    before it blocks on the task queue's lock sleeps through it (Python runs the handler only when
+    the worker wakes, and the lock is never released), so the signal is repeated until the pool is
+    down, and a worker still alive after :data:`TERMINATE_GRACE_S` is killed. A worker that died of
     the Ctrl-C itself would be replaced by the pool while it is being stopped, which can hang it."""
     import multiprocessing as mp
 
-    return mp.get_context("fork").Pool(processes, initializer=_worker_init)
+    before = set(mp.active_children())
+    pool = mp.get_context("fork").Pool(processes, initializer=_worker_init)
+    workers = [p.pid for p in mp.active_children() if p not in before]
+    try:
+        yield pool
+    except BaseException:
+        _terminate(pool, workers)
+        raise
+    pool.close()
+    pool.join()
+
+
+#: Seconds a terminated worker has to unwind before it is killed (its temporary file may stay).
+TERMINATE_GRACE_S = 5.0
+
+
+def _terminate(pool, pids) -> None:
+    """``pool.terminate()``, with SIGTERM repeated to ``pids`` every 0.2 s until it returns."""
+    import signal
+    import threading
+    import time
+
+    done = threading.Event()
+
+    def nudge():
+        t_end = time.monotonic() + TERMINATE_GRACE_S
+        while not done.wait(0.2):
+            sig = signal.SIGTERM if time.monotonic() < t_end else signal.SIGKILL
+            for pid in pids:
+                try:
+                    os.kill(pid, sig)
+                except (ProcessLookupError, PermissionError):
+                    pass
+
+    t = threading.Thread(target=nudge, daemon=True)
+    t.start()
+    try:
+        pool.terminate()
+    finally:
+        done.set()
+        t.join()

@@ -1,0 +1,73 @@
+"""The forked worker pool (visor_mj.parallel.fork_pool): how it ends.
+
+A pool that has done its work is closed and joined: its workers take the end-of-work sentinel
+and exit with status 0, no signal is sent. A pool left by an exception is terminated, and a
+worker that slept through its first SIGTERM is still stopped: one that took the signal just
+before it blocked on the task queue's lock would otherwise hang the pool (that happened about
+once in 30 pools, before the signal was repeated).
+"""
+from __future__ import annotations
+
+import multiprocessing as mp
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+from visor_mj.parallel import fork_pool
+
+pytestmark = pytest.mark.skipif("fork" not in mp.get_all_start_methods(), reason="needs fork")
+
+
+def _square(x):
+    return x * x
+
+
+def test_a_pool_that_finished_its_work_exits_without_a_signal():
+    with fork_pool(2) as pool:
+        workers = mp.active_children()
+        assert sorted(pool.map(_square, range(8))) == [x * x for x in range(8)]
+    assert len(workers) == 2
+    assert [p.exitcode for p in workers] == [0, 0]       # terminate() would give 143 (SIGTERM)
+
+
+_DEAF_WORKERS = textwrap.dedent("""
+    import signal, sys, time
+    import visor_mj.parallel as par
+    from visor_mj.parallel import fork_pool
+
+    mode = sys.argv[1]
+    par.TERMINATE_GRACE_S = 20.0 if mode == "second" else 1.0
+
+    def job(i):
+        heard = []
+        def on_term(signum, frame):
+            heard.append(signum)
+            if mode == "second" and len(heard) >= 2:
+                raise SystemExit(143)
+        signal.signal(signal.SIGTERM, on_term)      # "once": deaf to every SIGTERM
+        time.sleep(60)
+
+    t0 = time.monotonic()
+    try:
+        with fork_pool(2) as pool:
+            pool.map_async(job, range(2))
+            time.sleep(0.5)
+            raise KeyError("stop")
+    except KeyError:
+        pass
+    print(f"stopped in {time.monotonic() - t0:.1f} s")
+""")
+
+
+@pytest.mark.parametrize("mode", ["second", "deaf"])
+def test_a_pool_left_by_an_exception_stops_workers_that_miss_the_first_sigterm(tmp_path, mode):
+    script = tmp_path / "deaf.py"
+    script.write_text(_DEAF_WORKERS)
+    p = subprocess.run([sys.executable, str(script), mode], capture_output=True, text=True, timeout=30)
+    assert p.returncode == 0, p.stderr
+    took = float(p.stdout.split()[2])
+    # a worker that unwinds on its second SIGTERM is stopped by the repeated signal, long before
+    # the grace time (20 s there); one deaf to all of them is killed after it (1 s there)
+    assert took < (10.0 if mode == "second" else 15.0), p.stdout
