@@ -88,3 +88,35 @@ def test_run_outputs_honour_the_umask(tmp_path, capsys, mask, expected):
         assert mode(p) == expected, p.name
     assert json.loads((out / "summary.json").read_text())["runs"][0]["run"] == 0
     capsys.readouterr()
+
+
+def test_a_figure_laid_out_by_tight_layout_is_drawn_once_into_the_same_file():
+    """fileio.tight_layout gives the subplot parameters and the PNG of ``fig.tight_layout()``,
+    and figure_bytes then draws the figure once (fig.tight_layout leaves a layout engine on the
+    figure that makes savefig draw it twice)."""
+    import matplotlib
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    def figure():
+        fig, ax = plt.subplots(2, 1, figsize=(5, 4))
+        ax[0].plot(np.arange(50.0) ** 2, label="a long legend label")
+        ax[0].legend()
+        ax[1].set(xlabel="time [s]", ylabel="vertical force [kN]", title="a title")
+        fig.suptitle("two lines\nof title")
+        draws = []
+        fig.canvas.mpl_connect("draw_event", lambda ev: draws.append(1))
+        return fig, draws
+
+    ref, ref_draws = figure()
+    ref.tight_layout()
+    new, new_draws = figure()
+    fileio.tight_layout(new)
+    try:
+        assert vars(new.subplotpars) == vars(ref.subplotpars)
+        assert new.subplotpars.top < 0.9                 # laid out: room made for the title
+        assert fileio.figure_bytes(new) == fileio.figure_bytes(ref)
+        assert len(new_draws) == 1 and len(ref_draws) == 2
+    finally:
+        plt.close(ref)
+        plt.close(new)

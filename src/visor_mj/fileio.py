@@ -7,7 +7,7 @@ set before the move).
 
 Every writer of the package goes through :func:`atomic_path` (or the helpers built on it,
 :func:`atomic_write_bytes`, :func:`atomic_write_text`, :func:`atomic_savefig`; a figure's bytes:
-:func:`figure_bytes`). The checks of an output folder (:func:`check_writable`,
+:func:`figure_bytes`, laid out once by :func:`tight_layout`). The checks of an output folder (:func:`check_writable`,
 :func:`output_folder`) and of a figure path (:func:`check_figure_path`) are here too.
 """
 from __future__ import annotations
@@ -21,7 +21,7 @@ from pathlib import Path
 
 from .errors import VisorInputError
 
-__all__ = ["atomic_path", "atomic_write_bytes", "atomic_write_text", "atomic_savefig", "figure_bytes",
+__all__ = ["atomic_path", "atomic_write_bytes", "atomic_write_text", "atomic_savefig", "figure_bytes", "tight_layout",
            "current_umask", "new_file_mode", "check_writable", "output_folder", "check_figure_path", "FIGURE_SUFFIXES"]
 
 _UMASK_LOCK = threading.Lock()
@@ -93,6 +93,16 @@ def atomic_write_bytes(path, data: bytes, label: str | None = None) -> None:
 def atomic_write_text(path, text: str, label: str | None = None) -> None:
     """UTF-8 ``text`` to ``path``, atomically (:func:`atomic_write_bytes`)."""
     atomic_write_bytes(path, text.encode("utf-8"), label=label)
+
+
+def tight_layout(fig) -> None:
+    """What ``fig.tight_layout()`` does (the same engine, ``rect=None`` as there: one pass), without
+    the placeholder layout engine it leaves on the figure: with one, ``savefig`` draws the whole
+    figure once more (to lay it out again) before it draws it into the file. The same subplot
+    parameters, so the same pixels, in about half the time."""
+    from matplotlib.layout_engine import TightLayoutEngine
+
+    TightLayoutEngine(rect=None).execute(fig)
 
 
 def figure_bytes(fig, fmt: str = "png", dpi=110) -> bytes:

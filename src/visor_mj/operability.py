@@ -263,7 +263,7 @@ def plot_operability(ds, fail, path) -> Path:
     from matplotlib import colors
     from matplotlib.figure import Figure
 
-    from .fileio import atomic_savefig
+    from .fileio import atomic_savefig, tight_layout
 
     heads = ds["ship_heading_deg"].values
     speeds = ds["ship_speed_kn"].values
@@ -303,6 +303,6 @@ def plot_operability(ds, fail, path) -> Path:
                       f"{fail['heading_deg']:g}°, {fail['speed_kn']:g} kn", fontsize=10)
         ax3.grid(alpha=0.3)
         ax3.legend(loc="upper left", fontsize=8)
-    fig.tight_layout()
+    tight_layout(fig)
     atomic_savefig(fig, path, dpi=110)
     return Path(path)

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import stats
-from ..fileio import atomic_write_bytes, figure_bytes
+from ..fileio import atomic_write_bytes, figure_bytes, tight_layout
 from ..parallel import fork_pool
 from .cases import CaseSpec
 from .io import load_case_levels, load_case_runs, open_case_windows, window_arrays
@@ -32,16 +32,6 @@ def _pyplot():
     import matplotlib.pyplot as plt
 
     return plt
-
-
-def _tight_layout(fig) -> None:
-    """What ``fig.tight_layout()`` does (the same engine, ``rect=None`` as there: one pass), without
-    the placeholder layout engine it leaves on the figure: with one, savefig draws the whole figure
-    once more (to lay it out again) before it draws it into the file. The same subplot parameters,
-    so the same pixels."""
-    from matplotlib.layout_engine import TightLayoutEngine
-
-    TightLayoutEngine(rect=None).execute(fig)
 
 
 def plot_exceedance(ax, peaks, label, fit=True, color=None, unit="kN"):
@@ -88,7 +78,7 @@ def _exceedance_figure(plt, fig_no: str, members: list[CaseSpec], runs_of: dict)
     axs[0].legend(fontsize=7, loc="lower left")
     fig.suptitle(f"Exceedance per wave encounter (style of VALC106 Fig. {fig_no}); "
                  "dashed: log-linear tail fit")
-    _tight_layout(fig)
+    tight_layout(fig)
     return fig
 
 
@@ -270,7 +260,7 @@ def _time_history_figure(plt, run: int, d: dict, spec: CaseSpec):
     a1.set_xlim(t[i] - 8, t[i] + 6)
     fig.suptitle(f"{spec.label}\nhighest F_Z = {d['fz_kN'][i]:,.0f} kN (run {run}, "
                  f"t = {t[i]:.2f} s), VALC106 App. 1 style", fontsize=10)
-    _tight_layout(fig)
+    tight_layout(fig)
     return fig
 
 
@@ -322,7 +312,7 @@ def plot_distributions(plt, runs: list[dict], spec: CaseSpec, levels: dict | Non
         a.grid(True, which="both", alpha=0.3)
     axs[0].set_ylabel("exceedance probability per encounter")
     fig.suptitle(f"{spec.label}: peak and level distributions (VALC106 App. 2 style)", fontsize=10)
-    _tight_layout(fig)
+    tight_layout(fig)
     return fig
 
 
@@ -381,5 +371,5 @@ def plot_trends(plt, rows: list[dict]):
     k = max(((r.get("ensemble") or {}).get("members") or 1) for r in sel)
     spread = f"; bars: 5-95 % over {k} seed sets" if k > 1 else ""
     fig.suptitle(f"Speed and Hs trends of the vertical visor load (VALC106 Fig. 5.9 style){spread}")
-    _tight_layout(fig)
+    tight_layout(fig)
     return fig

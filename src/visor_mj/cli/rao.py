@@ -10,7 +10,7 @@ import numpy as np
 
 from ..constants import KNOT, G  # noqa: F401
 from ..errors import VisorInputError, require_heading
-from ..fileio import check_figure_path
+from ..fileio import check_figure_path, tight_layout
 from .helpfmt import DefaultsHelpFormatter
 
 DESCRIPTION = (
@@ -157,5 +157,5 @@ def rao_figure(plt, name, speed, heading, out):
     for a in ax[1]:
         a.set_xlabel("wave frequency omega (rad/s)")
     fig.suptitle(f"{name}: V = {speed:.2f} m/s, heading {heading:g} deg (strip theory)")
-    fig.tight_layout()
+    tight_layout(fig)
     return fig

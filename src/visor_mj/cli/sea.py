@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from ..errors import VisorInputError, require_finite, require_heading, require_positive
-from ..fileio import check_figure_path
+from ..fileio import atomic_savefig, check_figure_path, tight_layout
 from .helpfmt import DefaultsHelpFormatter
 
 DESCRIPTION = (
@@ -172,8 +172,8 @@ def _plot(path, comps, V, mu, x, y, spectrum, hs, t0, crests, troughs, hs_meas):
         ax[2].semilogy(aa, ss.rayleigh_exceedance(aa, hs_meas), "k-", label="Rayleigh")
         ax[2].set(xlabel="amplitude, m", ylabel="exceedance probability", title="Crests and troughs vs Rayleigh")
         ax[2].legend()
-        fig.tight_layout()
-        fig.savefig(path, dpi=110)
+        tight_layout(fig)
+        atomic_savefig(fig, path, dpi=110, label="plot file")
     except OSError as exc:
         raise VisorInputError(f"cannot write plot {path}: {exc.strerror}") from None
     finally:

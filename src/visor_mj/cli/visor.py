@@ -124,8 +124,9 @@ def plot_tables(tables, path):
     ax.legend(h1 + h2, l1 + l2, loc="upper left", fontsize=8)
     ax.set_title("Bow visor: displacement, heave added mass and damping (cf. VALC106 Fig. 3.5)", fontsize=9)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    from ..fileio import atomic_savefig
+    from ..fileio import atomic_savefig, tight_layout
+
+    tight_layout(fig)
 
     try:
         atomic_savefig(fig, path, dpi=120, label="plot file")
