@@ -58,3 +58,18 @@ def test_help_quotes_no_machine_timing():
     for name, sub in _subparsers(build_parser()):
         text = " ".join(sub.format_help().split())
         assert not re.search(r"\bfrom [\d.]+ to [\d.]+ s\b", text), name
+
+
+def test_the_command_line_is_built_without_the_heavy_libraries():
+    """``visor-mj --help`` (and every command before it runs) builds the whole parser: it must
+    not import the simulation, plotting or sweep libraries, each command imports its own when it
+    runs (the operability command's defaults once pulled in dask and scipy: 0.4 s on every call)."""
+    import subprocess
+    import sys
+
+    heavy = ["dask", "distributed", "scipy", "matplotlib", "xarray", "mujoco", "trimesh", "pandas", "zarr"]
+    code = ("import sys; from visor_mj.cli import build_parser; build_parser(); "
+            f"print(' '.join(m for m in {heavy!r} if m in sys.modules))")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.split() == []

@@ -120,3 +120,23 @@ def test_a_figure_laid_out_by_tight_layout_is_drawn_once_into_the_same_file():
     finally:
         plt.close(ref)
         plt.close(new)
+
+
+def test_netcdf_bytes_reads_back_identical_by_the_first_engine_that_writes(tmp_path, monkeypatch):
+    """fileio.netcdf_bytes: the file of the first engine of NETCDF_ENGINES that writes the Dataset
+    (netCDF4, then h5netcdf, then scipy), read back identical; a one-line error if none can."""
+    import xarray as xr
+
+    ds = xr.Dataset({"fz_kN": (("window", "sample"), np.arange(12.0).reshape(3, 4), {"units": "kN"})},
+                    coords={"time_s": (("window", "sample"), np.arange(12.0).reshape(3, 4) * 0.01)},
+                    attrs={"run": 2, "seed": 11})
+    p = tmp_path / "w.nc"
+    p.write_bytes(fileio.netcdf_bytes(ds))
+    assert xr.load_dataset(p).identical(ds)
+    monkeypatch.setattr(fileio, "NETCDF_ENGINES", ("no-such-engine", "h5netcdf"))
+    p.write_bytes(fileio.netcdf_bytes(ds))
+    assert xr.load_dataset(p, engine="h5netcdf").identical(ds)
+    monkeypatch.setattr(fileio, "NETCDF_ENGINES", ("no-such-engine",))
+    with pytest.raises(fileio.VisorInputError, match="cannot write NetCDF") as err:
+        fileio.netcdf_bytes(ds)
+    assert "\n" not in str(err.value)

@@ -28,12 +28,15 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .errors import VisorInputError, require_positive
 from .scenario import Scenario, default_scenario
-from .sweep import Sweep, make_sweep, run_sweep
+
+if TYPE_CHECKING:
+    from .sweep import Sweep
 
 __all__ = ["kaplan_meier", "grid_sweep", "failure_sweep", "worst_condition", "failure_data", "operability",
            "plot_operability", "DEFAULT_HEADINGS", "DEFAULT_SPEEDS"]
@@ -96,6 +99,8 @@ def grid_sweep(hs: float, t0: float, headings: Sequence[float] = DEFAULT_HEADING
     """The heading × speed sweep of the polar diagram (locks never fail: the shut visor's statistics)."""
     headings = _check_list("--headings", headings, 0.0, 180.0, "deg")
     speeds = _check_list("--speeds", speeds, 0.0, 60.0, "kn")
+    from .sweep import make_sweep  # the sweep machinery (dask) is imported when a grid is made
+
     base = default_scenario() if base is None else base
     return make_sweep(base, {"ship.heading_deg": headings, "ship.speed_kn": speeds}, ensemble,
                       _fixed(hs, t0, hours, runs, False), name="operability", where="operability")
@@ -106,6 +111,8 @@ def failure_sweep(hs: float, t0: float, heading: float, speed: float, hours: flo
     """``n`` one-run members with ``visor.lock_failure = true`` at one heading and speed."""
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise VisorInputError(f"--failure-runs must be an integer >= 0, got {n!r}")
+    from .sweep import make_sweep
+
     base = default_scenario() if base is None else base
     fixed = _fixed(hs, t0, hours, 1, True)
     fixed.update({"ship.heading_deg": float(heading), "ship.speed_kn": float(speed)})
@@ -151,7 +158,7 @@ def operability(hs: float, t0: float, out, *, headings=DEFAULT_HEADINGS, speeds=
     import xarray as xr
 
     from .attributes import sweep_attrs_of
-    from .sweep import Engine, _write_netcdf
+    from .sweep import Engine, _write_netcdf, run_sweep
 
     grid = grid_sweep(hs, t0, headings, speeds, hours, runs, ensemble, base)
     if isinstance(failure_runs, bool) or not isinstance(failure_runs, int) or failure_runs < 0:

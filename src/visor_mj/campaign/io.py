@@ -23,7 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..fileio import atomic_write_bytes, atomic_write_text
+from ..errors import VisorInputError
+from ..fileio import NETCDF_ENGINES, atomic_write_bytes, atomic_write_text, netcdf_bytes
 from .cases import CaseSpec
 from .summary import PROBS, TRAILING_CHANNELS, pkey, split_unit
 
@@ -158,21 +159,17 @@ def load_case_levels(out: Path, spec: CaseSpec) -> dict:
 # NetCDF windows
 # --------------------------------------------------------------------------------------------
 def save_windows(path: Path, res) -> None:
-    """Write the windows Dataset of ``res`` (``res.windows``; nothing when it is None) as NetCDF."""
+    """Write the windows Dataset of ``res`` (``res.windows``; nothing when it is None) as NetCDF
+    (:func:`visor_mj.fileio.netcdf_bytes`), atomically; a warning instead if no engine writes it."""
     ds = res.windows
     if ds is None:
         return
-    data = None
-    for eng in ("h5netcdf", "scipy"):       # h5netcdf needs h5py; scipy writes netCDF3
-        try:
-            data = ds.to_netcdf(engine=eng)
-            break
-        except Exception:
-            continue
-    if data is None:                                                    # pragma: no cover
-        print(f"warning: could not write {path.name} (no netCDF engine)", file=sys.stderr)
+    try:
+        data = netcdf_bytes(ds)
+    except VisorInputError as exc:                                      # pragma: no cover
+        print(f"warning: could not write {path.name}: {exc}", file=sys.stderr)
         return
-    atomic_write_bytes(path, bytes(data))
+    atomic_write_bytes(path, data)
 
 
 def _open_windows(path: Path, load: bool):
@@ -180,7 +177,7 @@ def _open_windows(path: Path, load: bool):
     does; ``load``: read into memory and the file closed, else opened lazily (the caller closes it)."""
     import xarray as xr
 
-    for eng in ("h5netcdf", "scipy", None):
+    for eng in (*NETCDF_ENGINES, None):
         try:
             ds = xr.open_dataset(path, engine=eng)
         except Exception:
