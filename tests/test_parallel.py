@@ -25,8 +25,9 @@ def _square(x):
 
 
 def test_a_pool_that_finished_its_work_exits_without_a_signal():
+    before = set(mp.active_children())                  # other children of this process, if any
     with fork_pool(2) as pool:
-        workers = mp.active_children()
+        workers = [p for p in mp.active_children() if p not in before]
         assert sorted(pool.map(_square, range(8))) == [x * x for x in range(8)]
     assert len(workers) == 2
     assert [p.exitcode for p in workers] == [0, 0]       # terminate() would give 143 (SIGTERM)
