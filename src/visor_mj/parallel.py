@@ -59,6 +59,10 @@ def counted(results, total: int, desc: str, progress: bool, unit: str = "run"):
 
 
 def _exit_on_terminate(signum, frame):      # pragma: no cover - runs in a worker process
+    import signal
+
+    # once: the SIGTERMs that fork_pool repeats must not cut short the unwinding they started
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
     raise SystemExit(143)
 
 
