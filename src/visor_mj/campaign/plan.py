@@ -4,7 +4,8 @@ This module owns the resume logic of a case: :func:`plan_case` looks at the case
 finished ``summary.json``, the finished ``run<r>.npz``, ``levels.npz`` and the ensemble's member
 runs, each matched on its config) and returns a :class:`CasePlan`: the runs still to simulate,
 whether the level-distribution run is needed, and the ensemble's missing member runs.
-:meth:`CasePlan.store_run`, :meth:`CasePlan.store_levels` and :meth:`CasePlan.store_member` save
+:meth:`CasePlan.store_run`, :meth:`CasePlan.store_levels` (:meth:`CasePlan.run_levels` also
+simulates it) and :meth:`CasePlan.store_member` save
 a simulated run the moment it is done (in whichever process simulated it), and
 :func:`finish_case` turns the records into the case's summary row. Whoever simulates, in this
 process (:func:`visor_mj.campaign.runner.run_case`) or on the campaign's pool of workers
@@ -126,6 +127,11 @@ class CasePlan:
         if res.series is not None:
             save_levels(self.cdir / "levels.npz", self.config, self.levels.run.hours,
                         level_histograms(res.series, LEVEL_CHANNELS_ALL))
+
+    def run_levels(self, sim) -> None:
+        """Simulate the level-distribution run on the case's prepared Simulator ``sim``
+        (:meth:`~visor_mj.sim.Simulator.for_scenario`) and store it (:meth:`store_levels`)."""
+        self.store_levels(run_one(sim.for_scenario(self.levels), self.levels, 0, False))
 
     def store_member(self, i: int, res) -> dict:
         """Save member run ``i`` of the ensemble and keep its record."""

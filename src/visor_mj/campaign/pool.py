@@ -47,7 +47,7 @@ def _job(job):
     if kind == "run":
         return job, plan.store_run(i, run_one(sim, plan.scenario, i, False))
     if kind == "levels":
-        plan.store_levels(run_one(sim.for_scenario(plan.levels), plan.levels, 0, False))
+        plan.run_levels(sim)
         return job, None
     msc = plan.members.scenario
     return job, plan.store_member(i, run_one(sim.for_scenario(msc), msc, i, False))

@@ -145,7 +145,7 @@ def _simulate_plan(plan: CasePlan, simulate: Callable | None, workers: int, prog
     for r, res in simulate_runs(plan.scenario, plan.todo, workers=workers, progress=progress, simulator=sim):
         plan.store_run(r, res)
     if plan.levels is not None:
-        plan.store_levels(run_one(sim.for_scenario(plan.levels), plan.levels, 0, False))
+        plan.run_levels(sim)
     if plan.members is not None and plan.members.todo:
         msc = plan.members.scenario
         for i, res in simulate_runs(msc, plan.members.todo, workers=workers, progress=progress,
