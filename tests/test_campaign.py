@@ -183,6 +183,46 @@ def test_figures_number_the_runs_from_zero_like_the_files_and_seeds(two_cases):
             plt.close(f)
 
 
+def _app1_window(seed, scale, channels=None):
+    """A window series with the App. 1 channels (a pulse on noise, of size ``scale``)."""
+    from visor_mj.campaign import plots
+
+    rng = np.random.default_rng(seed)
+    t = 3600.0 * seed + np.arange(-30.0, 30.0, 0.01)
+    pulse = np.exp(-((t - t[len(t) // 2 + 40 * seed]) / 2.0) ** 2)
+    names = channels or [c for c in plots._APP1_CHANNELS if c != "time_s"]
+    d = {c: scale * (pulse + 0.1 * rng.standard_normal(t.size)) * (k + 1) for k, c in enumerate(names)}
+    return dict(d, time_s=t)
+
+
+def test_a_refilled_app1_figure_draws_the_bytes_of_a_new_one(two_cases):
+    """The per-run App. 1 figures of a case refill one figure (new lines' data, limits, title, layout
+    from the defaults): each PNG is byte for byte that of a figure made new for its window, also
+    after a window of other limits, and with other series (then a new figure is made)."""
+    from visor_mj.campaign import plots
+    from visor_mj.fileio import figure_bytes
+
+    plt = plots._pyplot()
+    spec = two_cases[0]
+    windows = [(0, _app1_window(1, 900.0)), (4, _app1_window(2, 40.0)), (2, _app1_window(3, 7000.0)),
+               (5, _app1_window(4, 300.0, ["fz_kN", "eta_m", "f_impact_kN"]))]
+    fresh = []
+    for run, d in windows:
+        fig = plots._time_history_figure(plt, run, d, spec)
+        fresh.append(figure_bytes(fig))
+        plt.close(fig)
+    fig = None
+    try:
+        for (run, d), want in zip(windows, fresh):
+            fig = plots._time_history_figure(plt, run, d, spec, fig)
+            assert f"(run {run}, " in fig._suptitle.get_text()
+            assert figure_bytes(fig) == want
+    finally:
+        plt.close(fig)
+    assert len(set(fresh)) == len(fresh)                 # four different figures
+    assert plt.get_fignums() == []                       # the replaced figure was closed
+
+
 def test_highest_window_of_lazily_opened_windows_is_that_of_the_loaded_ones(tmp_path, two_cases):
     """The App. 1 figures open the windows files lazily and read F_Z, then the drawn series of one
     window (``names``): the same run, window and values as from the files read whole; of equal

@@ -51,7 +51,7 @@ def _png(plt, fig) -> bytes | None:
     if fig is None:
         return None
     try:
-        return figure_bytes(fig, "png", dpi=110)
+        return figure_bytes(fig, "png")
     finally:
         plt.close(fig)
 
@@ -120,14 +120,20 @@ def _draw(plt, job, specs: dict, rows: list[dict], out: Path):
         if not per_run:
             return
         best = max(per_run, key=lambda h: h[3])
-        png = _png(plt, _window_figure(plt, best, s))
-        yield path, png
-        # VALC106 §4: "the highest positive load peak in every six hours long simulation has been
-        # analysed more closely": one App. 1 figure per run as well. The case's figure is that of
-        # its highest run (the same window and title): the same bytes, drawn once.
-        if len(wins) > 1:
-            for h in per_run:
-                yield out / f"app1_{s.name}_run{h[0]}.png", png if h is best else _png(plt, _window_figure(plt, h, s))
+        fig = _window_figure(plt, best, s)
+        try:
+            png = figure_bytes(fig, "png")
+            yield path, png
+            # VALC106 §4: "the highest positive load peak in every six hours long simulation has been
+            # analysed more closely": one App. 1 figure per run as well. The case's figure is that of
+            # its highest run (the same window and title): the same bytes, drawn once. The others
+            # refill that figure (the same pixels as a new one, :func:`_time_history_figure`).
+            for h in per_run if len(wins) > 1 else ():
+                if h is not best:
+                    fig = _window_figure(plt, h, s, fig)
+                yield out / f"app1_{s.name}_run{h[0]}.png", png if h is best else figure_bytes(fig, "png")
+        finally:
+            plt.close(fig)
 
 
 #: What the forked figure workers inherit (see write_figures).
@@ -228,35 +234,66 @@ def plot_time_history(plt, wins, spec: CaseSpec):
     return None if hw is None else _time_history_figure(plt, *hw, spec)
 
 
-def _window_figure(plt, h: tuple, spec: CaseSpec):
+def _window_figure(plt, h: tuple, spec: CaseSpec, fig=None):
     """The App. 1 figure of the window of ``h``, a ``(run, Dataset, window, F_Z)`` of
-    :func:`_highest_per_run`: what :func:`plot_time_history` draws of that run alone."""
+    :func:`_highest_per_run`: what :func:`plot_time_history` draws of that run alone (``fig``: as
+    in :func:`_time_history_figure`)."""
     run, ds, w, _ = h
-    return _time_history_figure(plt, run, window_arrays(ds, w, _APP1_CHANNELS), spec)
+    return _time_history_figure(plt, run, window_arrays(ds, w, _APP1_CHANNELS), spec, fig)
 
 
-def _time_history_figure(plt, run: int, d: dict, spec: CaseSpec):
-    """The App. 1 figure of the window series ``d`` of run ``run`` (:func:`plot_time_history`)."""
-    t = d["time_s"]
-    i = int(np.nanargmax(d["fz_kN"]))
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
-    for c, lab in _APP1_MOTIONS:
-        if c in d:
-            a1.plot(t, d[c], label=lab)
-    a1.axhline(0, color="0.5", lw=0.6)
-    a1.set_ylabel("[m]")
-    a1.legend(fontsize=8, loc="upper left")
+def _app1_series(d: dict) -> tuple[list, list]:
+    """The (series, label, line style) of the upper and of the lower panel of an App. 1 figure,
+    in the order drawn: those of :data:`_APP1_MOTIONS` and :data:`_APP1_LOADS` that ``d`` has."""
+    upper = [(d[c], lab, {}) for c, lab in _APP1_MOTIONS if c in d]
+    lower = []
     for c, lab in _APP1_LOADS:
         if c == "buoyancy":
             if all(b in d for b in _BUOYANCY):
-                a2.plot(t, d[_BUOYANCY[0]] + d[_BUOYANCY[1]], label=lab)
+                lower.append((d[_BUOYANCY[0]] + d[_BUOYANCY[1]], lab, {}))
         elif c in d:
-            a2.plot(t, d[c], label=lab, lw=2 if c == "fz_kN" else 1.2,
-                    color="k" if c == "fz_kN" else None)
-    a2.axhline(0, color="0.5", lw=0.6)
-    a2.set_ylabel("vertical force [kN]")
-    a2.set_xlabel("time [s]")
-    a2.legend(fontsize=7, loc="upper left")
+            lower.append((d[c], lab, {"lw": 2, "color": "k"} if c == "fz_kN" else {"lw": 1.2, "color": None}))
+    return upper, lower
+
+
+def _time_history_figure(plt, run: int, d: dict, spec: CaseSpec, fig=None):
+    """The App. 1 figure of the window series ``d`` of run ``run`` (:func:`plot_time_history`).
+
+    ``fig``: an App. 1 figure made before, to be refilled (the figure returned; with other series
+    than its own it is closed and a new one made). Its lines are given the new data, and its
+    limits, title and layout are made anew from the matplotlib defaults, so that it draws the
+    pixels that a new figure would (a test compares the bytes) in four fifths of the time: the
+    axes and their ticks are not made again."""
+    import matplotlib
+
+    t = d["time_s"]
+    i = int(np.nanargmax(d["fz_kN"]))
+    panels = _app1_series(d)
+    if fig is not None and [len(ax.get_lines()) for ax in fig.axes] != [len(p) + 1 for p in panels]:
+        plt.close(fig)                              # (each panel: its series and the zero line)
+        fig = None
+    if fig is None:
+        fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
+        for ax, series in zip((a1, a2), panels):
+            for y, lab, kw in series:
+                ax.plot(t, y, label=lab, **kw)
+        a1.axhline(0, color="0.5", lw=0.6)
+        a1.set_ylabel("[m]")
+        a1.legend(fontsize=8, loc="upper left")
+        a2.axhline(0, color="0.5", lw=0.6)
+        a2.set_ylabel("vertical force [kN]")
+        a2.set_xlabel("time [s]")
+        a2.legend(fontsize=7, loc="upper left")
+    else:
+        a1, a2 = fig.axes
+        for ax, series in zip((a1, a2), panels):
+            for ln, (y, _, _) in zip(ax.get_lines(), series):
+                ln.set_data(t, y)
+            ax.relim()
+            ax.autoscale_view(scalex=False)
+        rc = matplotlib.rcParams
+        fig.subplots_adjust(**{k: rc[f"figure.subplot.{k}"] for k in ("left", "right", "bottom", "top",
+                                                                       "wspace", "hspace")})
     a1.set_xlim(t[i] - 8, t[i] + 6)
     fig.suptitle(f"{spec.label}\nhighest F_Z = {d['fz_kN'][i]:,.0f} kN (run {run}, "
                  f"t = {t[i]:.2f} s), VALC106 App. 1 style", fontsize=10)
