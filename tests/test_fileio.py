@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 import os
 import stat
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -140,3 +141,32 @@ def test_netcdf_bytes_reads_back_identical_by_the_first_engine_that_writes(tmp_p
     with pytest.raises(fileio.VisorInputError, match="cannot write NetCDF") as err:
         fileio.netcdf_bytes(ds)
     assert "\n" not in str(err.value)
+
+
+def test_write_netcdf_is_atomic_and_falls_back_to_the_next_engine(tmp_path, monkeypatch):
+    """fileio.write_netcdf: the file reads back identical; an engine that fails half-way is passed
+    over; when none writes, the old file stays, no temporary is left and the error is one line."""
+    import xarray as xr
+
+    ds = xr.Dataset({"m_kNm": (("cell",), np.linspace(0.0, 1.0, 5), {"units": "kN m"})}, attrs={"seed": 3})
+    p = tmp_path / "sweep.nc"
+    fileio.write_netcdf(ds, p)
+    assert xr.load_dataset(p).identical(ds)
+    old = p.read_bytes()
+    real = xr.Dataset.to_netcdf
+
+    def half_written(self, path=None, *a, engine=None, **k):
+        if engine == "netcdf4":
+            Path(path).write_bytes(b"partial")                  # a writer that dies after writing
+            raise OSError("disk full")
+        return real(self, path, *a, engine=engine, **k)
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", half_written)
+    fileio.write_netcdf(ds.assign_attrs(seed=4), p)            # netCDF4 fails: h5netcdf writes it
+    assert xr.load_dataset(p).attrs["seed"] == 4
+    monkeypatch.setattr(fileio, "NETCDF_ENGINES", ("netcdf4",))
+    p.write_bytes(old)
+    with pytest.raises(fileio.VisorInputError, match="cannot write NetCDF.*disk full") as err:
+        fileio.write_netcdf(ds, p)
+    assert "\n" not in str(err.value)
+    assert p.read_bytes() == old and sorted(q.name for q in tmp_path.iterdir()) == ["sweep.nc"]

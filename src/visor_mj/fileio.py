@@ -7,7 +7,8 @@ set before the move).
 
 Every writer of the package goes through :func:`atomic_path` (or the helpers built on it,
 :func:`atomic_write_bytes`, :func:`atomic_write_text`, :func:`atomic_savefig`; a figure's bytes:
-:func:`figure_bytes`, laid out once by :func:`tight_layout`; a NetCDF file's: :func:`netcdf_bytes`).
+:func:`figure_bytes`, laid out once by :func:`tight_layout`; a NetCDF file: :func:`write_netcdf`, or
+its bytes: :func:`netcdf_bytes`).
 The checks of an output folder (:func:`check_writable`, :func:`output_folder`) and of a figure path
 (:func:`check_figure_path`) are here too.
 """
@@ -23,7 +24,7 @@ from pathlib import Path
 from .errors import VisorInputError
 
 __all__ = ["atomic_path", "atomic_write_bytes", "atomic_write_text", "atomic_savefig", "figure_bytes", "tight_layout",
-           "NETCDF_ENGINES", "netcdf_bytes",
+           "NETCDF_ENGINES", "netcdf_bytes", "write_netcdf",
            "current_umask", "new_file_mode", "check_writable", "output_folder", "check_figure_path", "FIGURE_SUFFIXES"]
 
 _UMASK_LOCK = threading.Lock()
@@ -113,17 +114,33 @@ def tight_layout(fig) -> None:
 NETCDF_ENGINES = ("netcdf4", "h5netcdf", "scipy")
 
 
-def netcdf_bytes(ds) -> bytes:
-    """The NetCDF file of the xarray Dataset ``ds`` as bytes, by the first of :data:`NETCDF_ENGINES`
-    that writes it (an engine not installed, or one that cannot store the Dataset, is passed over);
-    VisorInputError if none does."""
+def _by_first_engine(write):
+    """``write(engine)`` by the first of :data:`NETCDF_ENGINES` that succeeds (an engine not
+    installed, or one that cannot store the Dataset, is passed over); its result, or a one-line
+    VisorInputError that names each engine's failure if none does."""
     errors = []
     for eng in NETCDF_ENGINES:
         try:
-            return bytes(ds.to_netcdf(engine=eng))
+            return write(eng)
         except Exception as exc:           # not installed, or a type it cannot store
             errors.append(f"{eng}: {(str(exc).splitlines() or [type(exc).__name__])[0]}")
     raise VisorInputError("cannot write NetCDF (" + "; ".join(errors) + ")")
+
+
+def netcdf_bytes(ds) -> bytes:
+    """The NetCDF file of the xarray Dataset ``ds`` as bytes, by the first of :data:`NETCDF_ENGINES`
+    that writes it; VisorInputError if none does (for files that fit in memory several times:
+    else :func:`write_netcdf`)."""
+    return _by_first_engine(lambda eng: bytes(ds.to_netcdf(engine=eng)))
+
+
+def write_netcdf(ds, path, label: str | None = None) -> None:
+    """Write the xarray Dataset ``ds`` to the NetCDF file ``path``, atomically (:func:`atomic_path`:
+    an error or an interrupt leaves the old file, if any, and no partial one), by the first of
+    :data:`NETCDF_ENGINES` that writes it; a one-line VisorInputError if none does. The file is
+    written on disk, not in memory first (a full-series file may be hundreds of MB)."""
+    with atomic_path(path, label=label) as tmp:
+        _by_first_engine(lambda eng: ds.to_netcdf(tmp, engine=eng))
 
 
 def figure_bytes(fig, fmt: str = "png", dpi=110) -> bytes:

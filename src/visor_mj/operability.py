@@ -158,7 +158,8 @@ def operability(hs: float, t0: float, out, *, headings=DEFAULT_HEADINGS, speeds=
     import xarray as xr
 
     from .attributes import sweep_attrs_of
-    from .sweep import Engine, _write_netcdf, run_sweep
+    from .fileio import write_netcdf
+    from .sweep import Engine, run_sweep
 
     grid = grid_sweep(hs, t0, headings, speeds, hours, runs, ensemble, base)
     if isinstance(failure_runs, bool) or not isinstance(failure_runs, int) or failure_runs < 0:
@@ -207,7 +208,7 @@ def operability(hs: float, t0: float, out, *, headings=DEFAULT_HEADINGS, speeds=
                              "failure_censoring": "runs without a lock failure are censored at their length; "
                                                   "km_failure_probability is the Kaplan-Meier estimate"})
         paths = [out / "operability.nc"]
-        _write_netcdf(ds, paths[0])
+        write_netcdf(ds, paths[0])
         if figure:
             paths.append(out / "operability.png")
             plot_operability(ds, fail, paths[1])

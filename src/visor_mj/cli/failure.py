@@ -109,8 +109,8 @@ def main(args) -> int:
             res = sim.run(i, progress=False)
             results.append(res)
             if res.failure is not None:
-                from .run import _write_nc
-                _write_nc(res.failure, out / f"failure_seed{seeds[i]}.nc")
+                from ..fileio import write_netcdf
+                write_netcdf(res.failure, out / f"failure_seed{seeds[i]}.nc")
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
         w.writerow(EVENT_COLUMNS)

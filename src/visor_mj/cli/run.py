@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from ..errors import VisorInputError
-from ..fileio import atomic_path, atomic_write_text, output_folder
+from ..fileio import atomic_path, atomic_write_text, output_folder, write_netcdf
 from .helpfmt import RawDescriptionDefaultsHelpFormatter
 from .physics import add_physics_options, apply_load_model
 
@@ -90,17 +90,6 @@ def _existing_runs(out: Path, scenario_dict: dict) -> dict:
     return done
 
 
-def _write_nc(ds, path: Path):
-    """NetCDF via h5netcdf (needs h5py); netCDF3 via scipy if h5py is missing. Atomic."""
-    with atomic_path(path) as tmp:
-        try:
-            ds.to_netcdf(tmp, engine="h5netcdf")
-        except ImportError:
-            print("visor-mj: h5py not installed; writing NetCDF3 with scipy (pip install h5py for NetCDF4)",
-                  file=sys.stderr)
-            ds.to_netcdf(tmp, engine="scipy")
-
-
 def _write_run(out: Path, i: int, res) -> dict:
     """Write the files of run ``i``; return its summary entry."""
     import numpy as np
@@ -112,9 +101,9 @@ def _write_run(out: Path, i: int, res) -> dict:
                                 **{f"min_{k}": v for k, v in res.minima.items()})
     win = res.windows.assign_attrs(mujoco=res.metadata["versions"]["mujoco"],      # seed, run: set by the simulation
                                    visor_mj=res.metadata["versions"]["visor_mj"])
-    _write_nc(win, out / f"windows_run{i}.nc")
+    write_netcdf(win, out / f"windows_run{i}.nc")
     if res.series is not None:
-        _write_nc(res.series, out / f"series_run{i}.nc")
+        write_netcdf(res.series, out / f"series_run{i}.nc")
     meta = {k: v for k, v in res.metadata.items() if k != "scenario"}
     fz = res.peaks["fz_kN"]
     meta["fz_max_kN"] = float(fz.max()) if fz.size else None

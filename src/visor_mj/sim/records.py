@@ -77,6 +77,9 @@ class RunResult:
     failure: object = None
 
     def to_netcdf(self, path):
-        """Write the windows (and metadata as attributes) with the h5netcdf engine."""
-        self.windows.to_netcdf(path, engine="h5netcdf")
+        """Write the windows (their attributes hold the run and the seed) to the NetCDF file
+        ``path``, atomically (:func:`visor_mj.fileio.write_netcdf`)."""
+        from ..fileio import write_netcdf
+
+        write_netcdf(self.windows, path)
 

@@ -56,7 +56,7 @@ Output folder (``run_sweep(..., out)``)::
 
     out/cells/<key>.json   one cell's results, written atomically as the cell finishes; a rerun
                            skips the cells whose file is there (key: a hash of the cell's scenario)
-    out/sweep.nc           the Dataset (NetCDF4 via h5netcdf), assembled from the cell files
+    out/sweep.nc           the Dataset (NetCDF4, fileio.write_netcdf), assembled from the cell files
     out/sweep.zarr         the same as Zarr, with ``zarr=True``
 
 The Dataset is assembled from the cell files alone, so the in-process, Dask and resumed runs
@@ -83,7 +83,7 @@ from .cells import (
                     summarize_cell,
                     write_cell,
 )
-from .dataset import SPREAD_QUANTILES, _write_netcdf, _write_zarr, assemble, ensemble_spread
+from .dataset import SPREAD_QUANTILES, _write_zarr, assemble, ensemble_spread
 from .engine import (
                     MALLOC_TRIM_KEY,
                     Engine,
@@ -101,4 +101,4 @@ __all__ = ["Axis", "Sweep", "Cell", "load_sweep", "parse_sweep", "make_sweep", "
            "exceedance_probability", "LEVEL_CHANNELS", "PROBS", "CELL_FORMAT", "SPREAD_QUANTILES",
            "default_workers", "Engine", "SweepResult", "read_cell", "write_cell", "cell_key", "connect",
            "check_workers", "MALLOC_TRIM_KEY", "PATH_KEYS", "SECTIONS", "_local_cluster", "_malloc_trim_env",
-           "_write_netcdf", "_write_zarr"]
+           "_write_zarr"]

@@ -155,13 +155,6 @@ def assemble(sweep: Sweep, records: dict):
 # --------------------------------------------------------------------------------------------
 # Running a sweep
 # --------------------------------------------------------------------------------------------
-def _write_netcdf(ds, path: Path) -> None:
-    from ..fileio import atomic_path
-
-    with atomic_path(path) as tmp:
-        ds.to_netcdf(tmp, engine="h5netcdf")
-
-
 def _write_zarr(ds, path: Path) -> None:
     """A Zarr store (a folder), written beside its place and moved in (the old one removed after)."""
     import shutil

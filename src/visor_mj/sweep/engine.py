@@ -16,8 +16,9 @@ from typing import Any
 import numpy as np
 
 from ..errors import VisorInputError
+from ..fileio import write_netcdf
 from .cells import read_cell, run_cell, write_cell
-from .dataset import _write_netcdf, _write_zarr, assemble
+from .dataset import _write_zarr, assemble
 from .spec import Sweep
 
 __all__ = ["Engine", "SweepResult", "run_sweep", "connect", "check_workers", "MALLOC_TRIM_KEY"]
@@ -207,7 +208,7 @@ def run_sweep(sweep: Sweep, out, *, workers: int = 1, scheduler: str | None = No
             ds = assemble(sweep, done)
             if filename is not None:
                 path = folder / (f"{filename}.zarr" if zarr else f"{filename}.nc")
-                (_write_zarr if zarr else _write_netcdf)(ds, path)
+                (_write_zarr if zarr else write_netcdf)(ds, path)
     finally:
         if own:
             engine.close()
