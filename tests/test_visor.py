@@ -3,6 +3,7 @@
 No capytaine here (see tests/test_bem.py)."""
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 
@@ -24,7 +25,6 @@ from visor_mj.visor import (
     fit_cubic_from_lower_end,
     hydrostatics_by_clipping,
     load_tables,
-    mesh_sha256,
     shell_inertia,
     union_volume,
     validate_user_mesh,
@@ -124,6 +124,22 @@ def test_clipping_agrees_with_closed_form_and_dV_dz_is_the_waterplane_area(geom,
 
 
 # --- shipped tables --------------------------------------------------------------------------
+def assert_current_visor_mesh(prov, mesh):
+    """The shipped files of provenance ``prov`` were made from the mesh that ``visor_mesh()``
+    makes now: the same geometry parameters, exactly, and the same faces, and the mesh that the
+    same generator run wrote (``models/estonia/visor.stl``, float32) face for face within float32
+    rounding (10 µm). The mesh's ``mesh_sha256`` in ``prov`` is a record, not compared: it hashes
+    the float64 bytes, which are not the same on every machine: on one of this project's (AMD
+    EPYC, no AVX-512) the hash differed from the recorded one with the same code, with trimesh
+    4.0 to 5.2.5 and numpy 2.3 and 2.4, while the volume agreed to all 17 digits."""
+    assert prov["source"]["geometry"] == dataclasses.asdict(VisorGeometry())
+    assert prov.get("mesh_faces", len(mesh.faces)) == len(mesh.faces)
+    stl = trimesh.load(ESTONIA_DIR / "visor.stl", process=False, force="mesh")
+    assert stl.faces.shape == mesh.faces.shape
+    np.testing.assert_allclose(stl.vertices[stl.faces], mesh.vertices[mesh.faces], rtol=0, atol=1e-5)
+    assert len(prov["mesh_sha256"]) == 64
+
+
 def test_shipped_table_columns_and_provenance(mesh):
     header = (ESTONIA_DIR / "visor_hydro.csv").read_text().splitlines()[0]
     assert tuple(header.split(",")) == HYDRO_COLUMNS
@@ -133,7 +149,7 @@ def test_shipped_table_columns_and_provenance(mesh):
     assert prov["frequencies_hz"] == [0.172, 0.208, 0.263]
     assert len(prov["bem_draughts_m"]) >= 12
     # the shipped tables belong to the current geometry (regenerate them after changing it)
-    assert prov["mesh_sha256"] == mesh_sha256(mesh)
+    assert_current_visor_mesh(prov, mesh)
     stl = trimesh.load(ESTONIA_DIR / "visor.stl", force="mesh")
     assert stl.is_watertight and stl.volume == pytest.approx(mesh.volume, rel=1e-6)
 
@@ -295,7 +311,11 @@ def test_coacd_parts_cover_the_visor(mesh):
     uv, se = union_volume(parts, samples=120_000)
     assert uv == pytest.approx(mesh.volume, rel=0.05)
     prov = json.loads((ESTONIA_DIR / "coacd" / "provenance.json").read_text())
-    assert prov["parts"]["visor"]["mesh_sha256"] == mesh_sha256(mesh)
+    # made from the mesh of the visor tables (the same generator run), which is today's mesh
+    tables = json.loads((ESTONIA_DIR / "visor_hydro_provenance.json").read_text())
+    assert prov["parts"]["visor"]["mesh_sha256"] == tables["mesh_sha256"]
+    assert_current_visor_mesh(tables, mesh)
+    assert prov["parts"]["visor"]["mesh_volume_m3"] == pytest.approx(mesh.volume, rel=1e-12)
 
 
 def test_coacd_parts_cover_the_hull_bow():
