@@ -15,7 +15,7 @@ import textwrap
 
 import pytest
 
-from visor_mj.parallel import fork_pool
+from visor_mj.parallel import fork_pool, single_blas_thread
 
 pytestmark = pytest.mark.skipif("fork" not in mp.get_all_start_methods(), reason="needs fork")
 
@@ -36,7 +36,7 @@ def test_a_pool_that_finished_its_work_exits_without_a_signal():
 _DEAF_WORKERS = textwrap.dedent("""
     import signal, sys, time
     import visor_mj.parallel as par
-    from visor_mj.parallel import fork_pool
+    from visor_mj.parallel import fork_pool, single_blas_thread
 
     mode = sys.argv[1]
     par.TERMINATE_GRACE_S = 20.0 if mode == "second" else 1.0
@@ -72,3 +72,30 @@ def test_a_pool_left_by_an_exception_stops_workers_that_miss_the_first_sigterm(t
     # a worker that unwinds on its second SIGTERM is stopped by the repeated signal, long before
     # the grace time (20 s there); one deaf to all of them is killed after it (1 s there)
     assert took < (10.0 if mode == "second" else 15.0), p.stdout
+
+
+def test_one_blas_thread_holds_until_the_last_concurrent_body_has_ended():
+    """Two bodies of single_blas_thread that overlap without nesting, as the runs of the thread
+    backend do (the first to start ends first): while the second still runs, BLAS keeps one
+    thread, and the last exit restores the limit set before. threadpoolctl's limit is one for the
+    whole process: restored at the first exit, it gave the second run two BLAS threads, and its
+    windows other last bits. (The overlap is made in one thread, where threadpoolctl reads the
+    limit reliably.)"""
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    def blas_threads():
+        return {i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"}
+
+    import numpy  # noqa: F401  (loads the BLAS library)
+
+    if not blas_threads():
+        pytest.skip("threadpoolctl finds no BLAS library")
+    with threadpool_limits(limits=2, user_api="blas"):
+        first, second = single_blas_thread(), single_blas_thread()
+        first.__enter__()
+        second.__enter__()
+        assert blas_threads() == {1}
+        first.__exit__(None, None, None)
+        assert blas_threads() == {1}                   # the second body runs on
+        second.__exit__(None, None, None)
+        assert blas_threads() == {2}

@@ -8,9 +8,11 @@ This module owns four execution choices, not physics:
   simulation's matrix products are small, (16,384 × 2N) by (2N × 3M) per chunk of the wave
   synthesis, and a threaded BLAS spends more on waking its threads than it gains; beside worker
   processes it oversubscribes the cores. On the 2-core development machine one such product took
-  about 20 ms with the default threads and 2-7 ms with one (load average 7). The results are the
-  same bit for bit: the threads split the rows of the product, not its sums (the campaign tables
-  and summaries were compared to the last digit);
+  about 20 ms with the default threads and 2-7 ms with one (load average 7). It also keeps the
+  bits: the threads split the rows of the product, and OpenBLAS computes the rows where their
+  blocks meet with other kernels, so with two threads a 6,001-sample window differed in the last
+  bit at its samples 1,500 and 6,000. The limit therefore holds from the first concurrent body's
+  start to the last one's end (the thread backend runs several runs at once);
 - :func:`counted`: the one progress bar of results coming back from worker processes;
 - :func:`fork_pool`: the pool of forked worker processes, which leave a Ctrl-C to the parent and
   are stopped without a signal when their work is done.
@@ -18,6 +20,7 @@ This module owns four execution choices, not physics:
 from __future__ import annotations
 
 import os
+import threading
 from contextlib import contextmanager
 
 __all__ = ["default_workers", "single_blas_thread", "counted", "fork_pool"]
@@ -31,13 +34,31 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+#: the bodies of single_blas_thread now running in this process, and the limiter of the first
+_BLAS = {"lock": threading.Lock(), "depth": 0, "limiter": None}
+
+
 @contextmanager
 def single_blas_thread():
-    """Run the body with one BLAS thread (threadpoolctl), then restore the previous limits."""
+    """Run the body with one BLAS thread (threadpoolctl), then restore the previous limits.
+
+    Safe in threads and nested: the first body to enter sets the limit and the last to leave
+    restores it, so that no body runs on after another one's exit has restored several threads
+    (threadpoolctl's limit is one for the whole process)."""
     from threadpoolctl import threadpool_limits
 
-    with threadpool_limits(limits=1, user_api="blas"):
+    with _BLAS["lock"]:
+        if _BLAS["depth"] == 0:
+            _BLAS["limiter"] = threadpool_limits(limits=1, user_api="blas")
+        _BLAS["depth"] += 1
+    try:
         yield
+    finally:
+        with _BLAS["lock"]:
+            _BLAS["depth"] -= 1
+            if _BLAS["depth"] == 0:
+                _BLAS["limiter"].restore_original_limits()
+                _BLAS["limiter"] = None
 
 
 def counted(results, total: int, desc: str, progress: bool, unit: str = "run"):

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from ..errors import VisorInputError
 from ..fileio import check_writable
-from ..parallel import counted, fork_pool
+from ..parallel import counted, fork_pool, single_blas_thread
 from ..provenance import versions
 from .cases import CaseSpec
 from .io import write_json, write_tables
@@ -107,7 +107,9 @@ def simulate_runs(scenario, runs: Sequence[int], workers: int = 1, progress: boo
         return
     from concurrent.futures import ThreadPoolExecutor
 
-    with ThreadPoolExecutor(max_workers=n) as ex:
+    # one BLAS thread from this thread, for as long as any run goes on (the runs' own limits
+    # nest in it: parallel.single_blas_thread); the caller's code between results shares it
+    with single_blas_thread(), ThreadPoolExecutor(max_workers=n) as ex:
         futures = [(r, ex.submit(run_one, sim, scenario, r, False)) for r in runs]
         yield from counted(((r, fut.result()) for r, fut in futures), len(runs), desc, progress)
 
