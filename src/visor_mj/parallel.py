@@ -36,6 +36,8 @@ def default_workers() -> int:
 
 #: the bodies of single_blas_thread now running in this process, and the limiter of the first
 _BLAS = {"lock": threading.Lock(), "depth": 0, "limiter": None}
+if hasattr(os, "register_at_fork"):   # a child forked while another thread held the lock gets a free one
+    os.register_at_fork(after_in_child=lambda: _BLAS.update(lock=threading.Lock()))
 
 
 @contextmanager
