@@ -349,7 +349,8 @@ class Simulator(Plant):
         """Simulate one run (seed ``scenario.sea.seeds[run]``). See :func:`simulate`.
 
         The run uses one BLAS thread (:func:`visor_mj.parallel.single_blas_thread`: its matrix
-        products are small, and the same bit for bit on any number of threads)."""
+        products are small, and on several threads OpenBLAS would change the last bits of the rows
+        where the threads' blocks meet)."""
         with single_blas_thread():
             return self._run(run, method, progress, hours, components)
 
