@@ -36,7 +36,7 @@ def test_a_pool_that_finished_its_work_exits_without_a_signal():
 _DEAF_WORKERS = textwrap.dedent("""
     import signal, sys, time
     import visor_mj.parallel as par
-    from visor_mj.parallel import fork_pool, single_blas_thread
+    from visor_mj.parallel import fork_pool
 
     mode = sys.argv[1]
     par.TERMINATE_GRACE_S = 20.0 if mode == "second" else 1.0

@@ -133,7 +133,7 @@ def assert_current_visor_mesh(prov, mesh):
     EPYC, no AVX-512) the hash differed from the recorded one with the same code, with trimesh
     4.0 to 5.2.5 and numpy 2.3 and 2.4, while the volume agreed to all 17 digits."""
     assert prov["source"]["geometry"] == dataclasses.asdict(VisorGeometry())
-    assert prov.get("mesh_faces", len(mesh.faces)) == len(mesh.faces)
+    assert prov["mesh_faces"] == len(mesh.faces)
     stl = trimesh.load(ESTONIA_DIR / "visor.stl", process=False, force="mesh")
     assert stl.faces.shape == mesh.faces.shape
     np.testing.assert_allclose(stl.vertices[stl.faces], mesh.vertices[mesh.faces], rtol=0, atol=1e-5)
