@@ -205,7 +205,8 @@ def test_a_refilled_app1_figure_draws_the_bytes_of_a_new_one(two_cases):
     plt = plots._pyplot()
     spec = two_cases[0]
     windows = [(0, _app1_window(1, 900.0)), (4, _app1_window(2, 40.0)), (2, _app1_window(3, 7000.0)),
-               (5, _app1_window(4, 300.0, ["fz_kN", "eta_m", "f_impact_kN"]))]
+               (5, _app1_window(4, 300.0, ["fz_kN", "eta_m", "f_impact_kN"])),
+               (1, _app1_window(5, 300.0, ["fz_kN", "eta_m", "f_steady_kN"]))]   # as many series, others
     fresh = []
     for run, d in windows:
         fig = plots._time_history_figure(plt, run, d, spec)
@@ -219,7 +220,7 @@ def test_a_refilled_app1_figure_draws_the_bytes_of_a_new_one(two_cases):
             assert figure_bytes(fig) == want
     finally:
         plt.close(fig)
-    assert len(set(fresh)) == len(fresh)                 # four different figures
+    assert len(set(fresh)) == len(fresh)                 # five different figures
     assert plt.get_fignums() == []                       # the replaced figure was closed
 
 

@@ -269,8 +269,9 @@ def _time_history_figure(plt, run: int, d: dict, spec: CaseSpec, fig=None):
     t = d["time_s"]
     i = int(np.nanargmax(d["fz_kN"]))
     panels = _app1_series(d)
-    if fig is not None and [len(ax.get_lines()) for ax in fig.axes] != [len(p) + 1 for p in panels]:
-        plt.close(fig)                              # (each panel: its series and the zero line)
+    if fig is not None and ([[ln.get_label() for ln in ax.get_lines()[:-1]] for ax in fig.axes]
+                            != [[lab for _, lab, _ in p] for p in panels]):
+        plt.close(fig)                              # (each panel: its series, then the zero line)
         fig = None
     if fig is None:
         fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
