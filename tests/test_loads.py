@@ -132,6 +132,30 @@ def test_fast_tables_match_source():
     assert np.all(ft.volume(d[d < 6.5]) == 0) and np.all(ft.dm33_dd(d[d > 15.4]) == 0)
 
 
+def test_lerp_rows_is_the_column_by_column_interpolation_bit_for_bit():
+    """One gather for all the columns gives each column's v[i] + w·Δ[i], to the last bit, and the
+    lookups built on it agree with a plain per-column np.interp."""
+    from visor_mj.loads.tables import lerp_rows
+
+    rng = np.random.default_rng(3)
+    vals = [rng.standard_normal(50) * 10.0 ** rng.integers(-3, 7) for _ in range(6)]
+    difs = [np.append(np.diff(v), 0.0) for v in vals]
+    cache: dict = {}
+    for cols in ((0, 1, 2, 3, 4, 5), (5, 2), (3,)):
+        for size in (0, 1, 7, 1000):
+            i = rng.integers(0, 49, size)
+            w = rng.random(size)
+            got = lerp_rows(vals, difs, cols, i, w, cache)
+            assert got.shape == (len(cols), size)
+            for row, k in zip(got, cols):
+                assert row.tobytes() == (np.take(vals[k], i) + w * np.take(difs[k], i)).tobytes()
+    assert set(cache) == {(0, 1, 2, 3, 4, 5), (5, 2), (3,)}
+    ft = L.FastTables(WedgeTables())
+    d = np.linspace(ft.z_low + 1e-3, ft.z_top - 1e-3, 777)
+    for k, col in zip((0, 2, 4), ft.columns(d, (0, 2, 4))):
+        np.testing.assert_allclose(col, np.interp(d, ft.grid, ft.table[: ft.grid.size, k]), rtol=1e-12, atol=1e-12)
+
+
 def test_steady_force_calibration_and_trends():
     tb = WedgeTables()
     st = L.SteadyForceModel.calibrated(tb)

@@ -115,6 +115,43 @@ def test_synthesize_matches_direct_sum():
         assert np.max(np.abs(g - r)) < 1e-9 * np.max(np.abs(r))
 
 
+def test_a_cached_phasor_table_gives_the_bits_of_a_new_one():
+    """The rows of a run's phasor table serve its windows and single steps: the first m rows of a
+    longer table are, to the last bit, the table of m rows made anew, and a window synthesised
+    after a long record is the window synthesised alone."""
+    from visor_mj.seastate import synthesis
+
+    c = ss.draw_components("jonswap", 4.0, 8.0, seed=11)
+    we = c.encounter(15 * ss.KNOT, np.pi)
+    synthesis._TABLES.clear()
+    for m in (1, 7, 6001):
+        fresh = synthesis._phasor_table(we, 0.01, m).copy()
+        synthesis._TABLES.clear()
+        long = synthesis._phasor_table(we, 0.01, 16384)
+        assert synthesis._phasor_table(we, 0.01, m).base is long.base     # served from the cache
+        assert fresh.tobytes() == long[:m].tobytes()
+        synthesis._TABLES.clear()
+    phasor = c.complex_amplitude * np.exp(1j * c.k * 77.14 * np.cos(np.pi))
+    coeffs = {"eta": phasor, "heave": 0.3 * phasor}
+
+    def window():
+        return [a.tobytes() for _, ch in ss.synthesize(we, coeffs, 0.01, 6001, t0=1234.5, chunk=6001)
+                for v in ch.values() for a in v]
+
+    synthesis._TABLES.clear()
+    alone = window()
+    for _ in ss.synthesize(we, coeffs, 0.01, 40000, chunk=16384):
+        pass
+    assert len(synthesis._TABLES) == 1 and window() == alone
+    # bounded: at most _TABLES_KEPT frequency sets, none larger than _TABLES_MAX_BYTES
+    for s in range(5):
+        synthesis._phasor_table(we * (1.0 + s / 100), 0.01, 16384)
+    assert len(synthesis._TABLES) == synthesis._TABLES_KEPT
+    big = ss.draw_components("jonswap", 4.0, 8.0, seed=11, n=100)   # a 26 MB table
+    synthesis._phasor_table(big.omega, 0.01, 16384)
+    assert all(t.nbytes <= synthesis._TABLES_MAX_BYTES for t in synthesis._TABLES.values())
+
+
 def test_encounter_frequency_direction():
     w = np.linspace(0.4, 1.7, 20)
     V = 15 * ss.KNOT

@@ -8,6 +8,7 @@ versions from their installed metadata, so that it imports none of them (mujoco 
 """
 from __future__ import annotations
 
+import functools
 import platform
 from importlib.metadata import PackageNotFoundError, version
 
@@ -17,8 +18,12 @@ __all__ = ["BASE_PACKAGES", "versions"]
 BASE_PACKAGES = ("numpy", "scipy", "mujoco")
 
 
+@functools.cache
 def _version_of(name: str) -> str | None:
-    """The installed version of the distribution ``name``, or None where it is not installed."""
+    """The installed version of the distribution ``name``, or None where it is not installed.
+
+    Read once a process: the metadata lookup takes about 5 ms, and every simulated run records
+    the versions."""
     try:
         return version(name)
     except PackageNotFoundError:                                        # pragma: no cover

@@ -11,6 +11,7 @@ import numpy as np
 
 from ..errors import VisorInputError
 from .params import X_B_HULL
+from .tables import lerp_rows
 
 __all__ = [
     "PressureTable"
@@ -142,7 +143,8 @@ class PressureTable:
 
     def _lookup(self):
         """The 15 columns (3 per name of ``_COLUMNS``) as contiguous values and forward
-        differences on the uniform draught grid, with (d0, 1/step, n). Built once."""
+        differences on the uniform draught grid, with (d0, 1/step, n) and the cache of
+        :func:`~visor_mj.loads.tables.lerp_rows`. Built once."""
         lk = self.__dict__.get("_lk")
         if lk is None:
             d = np.asarray(self.draught, dtype=float)
@@ -154,17 +156,17 @@ class PressureTable:
             D[:-1] = V[1:] - V[:-1]
             lk = self.__dict__["_lk"] = ([np.ascontiguousarray(V[:, k]) for k in range(V.shape[1])],
                                          [np.ascontiguousarray(D[:, k]) for k in range(V.shape[1])],
-                                         float(d[0]), (d.size - 1) / float(d[-1] - d[0]), d.size)
+                                         float(d[0]), (d.size - 1) / float(d[-1] - d[0]), d.size, {})
         return lk
 
     def _interp(self, d, cols):
         """Columns ``cols`` (indices into the 15) at draughts d: linear on the uniform grid, clamped
         at the top; the forces and moments (columns < 12) are 0 at and below the grid's first draught."""
-        vals, difs, d0, inv, n = self._lookup()
+        vals, difs, d0, inv, n, rows = self._lookup()
         u = np.clip((d - d0) * inv, 0.0, n - 1.0)
         i = np.minimum(u.astype(np.int64), n - 2)
         w = u - i
-        out = [np.take(vals[k], i) + w * np.take(difs[k], i) for k in cols]
+        out = list(lerp_rows(vals, difs, cols, i, w, rows))
         dry = d <= d0
         if dry.any():
             for k, a in zip(cols, out):

@@ -10,7 +10,7 @@ import numpy as np
 from .params import VisorTablesLike
 
 __all__ = [
-    "FastTables"
+    "FastTables", "lerp_rows"
 ]
 
 
@@ -18,6 +18,21 @@ __all__ = [
 # Fast lookup of the visor tables
 # --------------------------------------------------------------------------------------------
 _FAST_COLS = ("volume", "waterplane_area", "m33", "dm33_dd", "b33", "db33_dd")
+
+
+def lerp_rows(values, differences, cols, i, w, cache: dict) -> np.ndarray:
+    """``values[k][i] + w · differences[k][i]`` for each k of ``cols``, as the rows of one
+    (len(cols), len(i)) array: linear interpolation on a uniform grid (``i`` the cells, ``w`` the
+    fractions) with one gather from a (2 len(cols), n) table, made once per selection and kept in
+    ``cache``. The same numbers as the column-by-column sums (w·Δ + v = v + w·Δ exactly)."""
+    key = tuple(cols)
+    vd = cache.get(key)
+    if vd is None:
+        vd = cache[key] = np.stack([values[k] for k in key] + [differences[k] for k in key])
+    g = vd.take(i, axis=1)
+    out = np.multiply(g[len(key):], w)
+    out += g[: len(key)]
+    return out
 
 
 class FastTables:
@@ -57,6 +72,7 @@ class FastTables:
         diff[: n - 1] = self.table[1:n] - self.table[: n - 1]
         self._val = [np.ascontiguousarray(self.table[:, k]) for k in range(12)]
         self._dif = [np.ascontiguousarray(diff[:, k]) for k in range(12)]
+        self._rows: dict = {}   # lerp_rows tables of the selections asked for
 
     def _index(self, d):
         u = (np.asarray(d, dtype=float) - self.z_low) * (1.0 / self.step)
@@ -73,7 +89,7 @@ class FastTables:
     def columns(self, d, cols=range(12)):
         """Selected columns (list of arrays) at draughts d; column k as in :meth:`lookup`."""
         i, w = self._index(np.atleast_1d(d))
-        return [np.take(self._val[k], i) + w * np.take(self._dif[k], i) for k in cols]
+        return list(lerp_rows(self._val, self._dif, cols, i, w, self._rows))
 
     def lookup(self, d):
         """All columns at draughts d: (len(d), 12) = volume, A_wv, m33, dm33, b33, db33, bc(3), wc(3)."""

@@ -74,6 +74,34 @@ _BASIS_MAX = 1 << 22
 _BASIS_SUB = 1 << 18
 
 
+#: The phasor tables of the last few frequency sets, (ω_e bytes, dt) -> (m, 2N) table (read only):
+#: a run's windows and steps reuse the first rows of its chunks' table instead of new cosines.
+_TABLES: dict = {}
+#: How many frequency sets :data:`_TABLES` keeps (a run's, and one of a run on another thread).
+_TABLES_KEPT = 2
+#: The largest table kept (8 MiB; the simulator's, 16,384 samples × 20 components, is 5 MiB):
+#: a larger one is made anew at each call, as before, so that memory stays bounded.
+_TABLES_MAX_BYTES = 1 << 23
+
+
+def _phasor_table(w: np.ndarray, dt: float, m: int) -> np.ndarray:
+    """[cos(ω_e τ), sin(ω_e τ)] at τ = j·dt, j < m: an (m, 2N) table (a view of a cached one).
+
+    Each entry is the elementwise function of its own τ_j and ω_e,i, so that the first m rows of
+    a longer table are the table of m rows, bit for bit (``tests/test_seastate.py``)."""
+    key = (w.tobytes(), float(dt))
+    got = _TABLES.get(key)
+    if got is None or got.shape[0] < m:
+        arg = np.outer(np.arange(m) * dt, w)
+        got = np.concatenate([np.cos(arg), np.sin(arg)], axis=1)  # Re[(c - i s)(a + i b)] = c a + s b
+        got.flags.writeable = False
+        if got.nbytes <= _TABLES_MAX_BYTES:
+            for old in list(_TABLES)[: max(0, len(_TABLES) - _TABLES_KEPT + 1)]:   # the oldest (no
+                _TABLES.pop(old, None)                                              # lock: atomic steps)
+            _TABLES[key] = got
+    return got[:m]
+
+
 def iter_chunks(n_samples: int, chunk: int) -> Iterator[tuple[int, int]]:
     """(start, stop) index pairs covering range(n_samples) in chunks of at most ``chunk``."""
     for s in range(0, int(n_samples), int(chunk)):
@@ -126,8 +154,7 @@ def synthesize(omega_e, coeffs: Mapping[str, np.ndarray], dt: float, n: int, t0:
             yield t, {name: (out[:, i], out[:, M + i], out[:, 2 * M + i]) for i, name in enumerate(names)}
         return
     tau = np.arange(m_chunk) * dt
-    arg = np.outer(tau, w)
-    basis = np.concatenate([np.cos(arg), np.sin(arg)], axis=1)  # (m, 2N): Re[(c - i s)(a + i b)] = c a + s b
+    basis = _phasor_table(w, dt, m_chunk)  # (m, 2N)
     for s, e in iter_chunks(int(n), m_chunk):
         ts = t0 + s * dt
         Dj = np.exp(-1j * w * ts)[:, None] * D

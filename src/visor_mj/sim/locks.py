@@ -22,13 +22,14 @@ def split(inf, Fr_x, Fr_z, m_open, ct, st, active, t, events):
     ``inf``: the :class:`~visor_mj.sim.model.ModelInfo` of the model. Lock i carries
     f_i = c_i M_L with c_i = k_i l_i / Σ_active k_j l_j² (M_L = max(M_open, 0)); it fails when
     f_i > capacity_i (first exceedance in time; the others take its share at once; the event
-    is appended to ``events``). Returns (f (n, nlock), active, :class:`Reactions`, i_fail or None)."""
+    is appended to ``events``). Returns (f (n, nlock), active, :class:`Reactions`, i_fail or None);
+    f is the transposed view of a (nlock, n) array, so that each lock's column is contiguous."""
     n = m_open.shape[0]
     ml = np.maximum(m_open, 0.0)
     cap = inf.lock_capacity
     kl = inf.lock_stiffness * inf.lock_lever
     u = inf.lock_dir_hull
-    f = np.empty((n, kl.size))
+    fT = np.empty((kl.size, n))     # a row a lock (contiguous products); returned as its (n, nlock) view
     FLx = np.empty(n)
     FLz = np.empty(n)
     start = 0
@@ -42,7 +43,8 @@ def split(inf, Fr_x, Fr_z, m_open, ct, st, active, t, events):
         end = start + int(over[0]) if over.size else n
         # the segment [start, end) with this set of intact locks
         seg = slice(start, end)
-        f[seg] = ml[seg, None] * coef[None, :]
+        for j in range(kl.size):
+            np.multiply(ml[seg], coef[j], out=fT[j, seg])
         Ux, Uz = float(coef @ u[:, 0]), float(coef @ u[:, 2])
         FLx[seg] = ml[seg] * (ct[seg] * Ux - st[seg] * Uz)
         FLz[seg] = ml[seg] * (st[seg] * Ux + ct[seg] * Uz)
@@ -56,14 +58,14 @@ def split(inf, Fr_x, Fr_z, m_open, ct, st, active, t, events):
         start = end
         if not active.any():
             i_fail = end
-            f[end:] = 0.0
+            fT[:, end:] = 0.0
             FLx[end:] = 0.0
             FLz[end:] = 0.0
             break
     seat = np.maximum(-m_open, 0.0) * (1.0 / inf.lock_lever[0])
     ua = u[0]
     sx, sz = seat * (ct * ua[0] - st * ua[2]), seat * (st * ua[0] + ct * ua[2])
-    return f, active, Reactions(Fr_x - FLx + sx, Fr_z - FLz + sz, seat, FLx, FLz, sx, sz), i_fail
+    return fT.T, active, Reactions(Fr_x - FLx + sx, Fr_z - FLz + sz, seat, FLx, FLz, sx, sz), i_fail
 
 
 def log_hinge_exceedance(res: Reactions, i_fail, t, capacity, events):

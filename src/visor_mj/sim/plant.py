@@ -74,9 +74,9 @@ class Plant:
         x, z = p_rel
         return x * psi_c - z * psi_s, x * psi_s + z * psi_c
 
-    def _hydro_wrench(self, kin, ld, theta=0.0):
+    def _hydro_wrench(self, kin, ld, theta=0.0, com=True):
         """World force (Fx, Fz) and moment about −y at the hinge (N m) of the hydrodynamic load,
-        and the moment about −y at the COM."""
+        and the moment about −y at the COM (None where ``com`` is false: not computed)."""
         inf = self.info
         psi = kin.pitch[0] + inf.trim_rad
         c, s = np.cos(psi), np.sin(psi)
@@ -100,7 +100,7 @@ class Plant:
                 rx, rz = self._world(ct, st, (ld[f"px_{g}"] - h[0], ld[f"pz_{g}"] - h[2]))
                 m_h = m_h + rx * ld[f"fz_{g}"] - rz * ld[f"fx_{g}"]
         cx, cz = self._world(ct, st, (inf.com_hull[0] - h[0], inf.com_hull[2] - h[2]))
-        m_c = m_h - (cx * Fz - cz * Fx)  # about the COM: M_c = M_h − (c − h) × F
+        m_c = m_h - (cx * Fz - cz * Fx) if com else None  # about the COM: M_c = M_h − (c − h) × F
         return Fx, Fz, m_h, m_c, (c, s, ct, st, cx, cz)
 
     # ------------------------------------------------------------------ reactions
@@ -115,7 +115,7 @@ class Plant:
     def reactions_and_accel(self, kin: Kinematics, ld):
         """:meth:`reactions_fast` and, last, the COM acceleration (x, z) of :meth:`com_accel`
         that they use (the visor's inertial force is −m times it)."""
-        Fx, Fz, m_h, _, (c, s, ct, st, cx, cz) = self._hydro_wrench(kin, ld)
+        Fx, Fz, m_h, _, (c, s, ct, st, cx, cz) = self._hydro_wrench(kin, ld, com=False)
         acx, acz = self.com_accel(kin, c, s)
         a = kin.pitch[2]
         m = self.mass
