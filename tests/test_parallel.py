@@ -99,3 +99,30 @@ def test_one_blas_thread_holds_until_the_last_concurrent_body_has_ended():
         assert blas_threads() == {1}                   # the second body runs on
         second.__exit__(None, None, None)
         assert blas_threads() == {2}
+
+
+_FIRST_DATASET = textwrap.dedent("""
+    import sys
+    from visor_mj.parallel import fork_pool
+
+    def first_dataset(_):
+        import numpy as np
+        import xarray as xr
+        before = set(sys.modules)
+        xr.Dataset({"fz_kN": ("sample", np.arange(3.0))})
+        xr.backends.list_engines()
+        return sorted(set(sys.modules) - before)
+
+    assert "xarray" not in sys.modules
+    with fork_pool(1) as pool:
+        print(len(pool.map(first_dataset, [0])[0]), "modules imported by a worker's first Dataset")
+""")
+
+
+def test_forked_workers_inherit_xarrays_first_use_work():
+    """xarray imports its optional array modules (dask.array: about 0.5 s) at its first Dataset
+    and lists its backends at its first file; fork_pool does both before it forks, so that a
+    worker's first Dataset imports nothing."""
+    out = subprocess.run([sys.executable, "-c", _FIRST_DATASET], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split()[0] == "0", out.stdout

@@ -15,7 +15,8 @@ This module owns four execution choices, not physics:
   start to the last one's end (the thread backend runs several runs at once);
 - :func:`counted`: the one progress bar of results coming back from worker processes;
 - :func:`fork_pool`: the pool of forked worker processes, which leave a Ctrl-C to the parent and
-  are stopped without a signal when their work is done.
+  are stopped without a signal when their work is done; before it forks, :func:`warm_xarray`
+  does xarray's lazy first-use work once, which the workers then inherit.
 """
 from __future__ import annotations
 
@@ -23,7 +24,7 @@ import os
 import threading
 from contextlib import contextmanager
 
-__all__ = ["default_workers", "single_blas_thread", "counted", "fork_pool"]
+__all__ = ["default_workers", "single_blas_thread", "counted", "fork_pool", "warm_xarray"]
 
 
 def default_workers() -> int:
@@ -96,6 +97,18 @@ def _worker_init():                         # pragma: no cover - runs in a worke
     signal.signal(signal.SIGTERM, _exit_on_terminate)      # and its terminate() unwinds each worker
 
 
+def warm_xarray() -> None:
+    """Do in this process what xarray does lazily on first use: its import, the import of the
+    optional array modules it looks for when it makes its first variable (dask.array among them:
+    0.3-0.6 s on the development machine) and the listing of its I/O backends. Worker processes
+    forked afterwards inherit them; without this, each worker did them at its first run or file."""
+    import numpy as np
+    import xarray as xr
+
+    xr.Dataset({"x": ("t", np.zeros(1))})
+    xr.backends.list_engines()
+
+
 @contextmanager
 def fork_pool(processes: int):
     """A ``multiprocessing`` pool of ``processes`` workers forked from this process (Linux), as a
@@ -108,9 +121,11 @@ def fork_pool(processes: int):
     before it blocks on the task queue's lock sleeps through it (Python runs the handler only when
     the worker wakes, and the lock is never released), so the signal is repeated until the pool is
     down, and a worker still alive after :data:`TERMINATE_GRACE_S` is killed. A worker that died of
-    the Ctrl-C itself would be replaced by the pool while it is being stopped, which can hang it."""
+    the Ctrl-C itself would be replaced by the pool while it is being stopped, which can hang it.
+    xarray's first-use work is done before the fork (:func:`warm_xarray`)."""
     import multiprocessing as mp
 
+    warm_xarray()
     before = set(mp.active_children())
     pool = mp.get_context("fork").Pool(processes, initializer=_worker_init)
     workers = [p.pid for p in mp.active_children() if p not in before]

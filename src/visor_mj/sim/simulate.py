@@ -147,9 +147,11 @@ class Simulator(Plant):
 
     def warm_up(self):
         """Do the one-time lazy work of a first run now (load the hull offsets for the RAOs, import
-        xarray for the windows), so that worker processes forked afterwards inherit it."""
-        import xarray  # noqa: F401
+        xarray and do its first-use work for the windows: :func:`visor_mj.parallel.warm_xarray`),
+        so that worker processes forked or threads started afterwards inherit it."""
+        from ..parallel import warm_xarray
 
+        warm_xarray()
         self._transfer(np.array([0.6]))
         return self
 
