@@ -183,6 +183,24 @@ def test_figures_number_the_runs_from_zero_like_the_files_and_seeds(two_cases):
             plt.close(f)
 
 
+def test_figures_on_two_workers_are_those_of_one_in_the_same_order(tmp_path, two_cases):
+    """write_figures on a pool (which takes the longest jobs first) returns the paths in the jobs'
+    order, and every PNG has the bytes that one process draws."""
+    out = tmp_path / "out"
+    campaign.run_campaign(two_cases, out, hours=1.0, runs=2, progress=False, simulate=FakeSim(), n_boot=10,
+                          loader=fake_loader, log=lambda m: None, figures=False)
+    rows = [json.loads((campaign.case_dir(out, s) / "summary.json").read_text()) for s in two_cases]
+    one = campaign.write_figures(two_cases, rows, out, workers=1)
+    drawn = {p: p.read_bytes() for p in one}
+    assert len(one) == len(drawn) > 8
+    assert [p.name for p in one[:3]] == ["fig_5_4.png", "fig_5_6.png", f"app1_{two_cases[0].name}.png"]
+    for p in one:
+        p.unlink()
+    two = campaign.write_figures(two_cases, rows, out, workers=2)
+    assert two == one
+    assert all(p.read_bytes() == drawn[p] for p in two)
+
+
 def _app1_window(seed, scale, channels=None):
     """A window series with the App. 1 channels (a pulse on noise, of size ``scale``)."""
     from visor_mj.campaign import plots

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import VisorInputError
-from ..fileio import NETCDF_ENGINES, atomic_write_bytes, atomic_write_text, netcdf_bytes
+from ..fileio import NETCDF_ENGINES, atomic_write_bytes, atomic_write_text, write_netcdf
 from .cases import CaseSpec
 from .summary import PROBS, TRAILING_CHANNELS, pkey, split_unit
 
@@ -160,16 +160,15 @@ def load_case_levels(out: Path, spec: CaseSpec) -> dict:
 # --------------------------------------------------------------------------------------------
 def save_windows(path: Path, res) -> None:
     """Write the windows Dataset of ``res`` (``res.windows``; nothing when it is None) as NetCDF
-    (:func:`visor_mj.fileio.netcdf_bytes`), atomically; a warning instead if no engine writes it."""
+    (:func:`visor_mj.fileio.write_netcdf`: on disk, atomically; netCDF4 writes a windows file in
+    half the time it takes in memory), a warning instead if no engine writes it."""
     ds = res.windows
     if ds is None:
         return
     try:
-        data = netcdf_bytes(ds)
+        write_netcdf(ds, path)
     except VisorInputError as exc:                                      # pragma: no cover
         print(f"warning: could not write {path.name}: {exc}", file=sys.stderr)
-        return
-    atomic_write_bytes(path, data)
 
 
 def _open_windows(path: Path, load: bool):

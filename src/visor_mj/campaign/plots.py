@@ -138,6 +138,8 @@ def _draw(plt, job, specs: dict, rows: list[dict], out: Path):
 
 #: What the forked figure workers inherit (see write_figures).
 _FORKED: dict = {}
+#: The figure jobs' kinds, from the longest to draw to the shortest (the order a pool takes them).
+_JOB_ORDER = ("app1", "app2", "exceedance", "trends")
 
 
 def _draw_and_save(i: int) -> list[Path]:
@@ -167,8 +169,12 @@ def write_figures(cases: Sequence[CaseSpec], rows: list[dict], out: Path, worker
         n = len(_FORKED["jobs"])
         if workers > 1 and n > 1 and "fork" in mp.get_all_start_methods():
             _pyplot()                               # imported once, before the fork
+            # the longest jobs first (an App. 1 job is a case's 7 figures), so that no worker is
+            # left with a long one at the end while the others wait; the paths in the jobs' order
+            order = sorted(range(n), key=lambda i: _JOB_ORDER.index(_FORKED["jobs"][i][1]))
             with fork_pool(min(workers, n)) as pool:
-                done = pool.map(_draw_and_save, range(n), chunksize=1)
+                drawn = dict(zip(order, pool.map(_draw_and_save, order, chunksize=1)))
+            done = [drawn[i] for i in range(n)]
         else:
             done = [_draw_and_save(i) for i in range(n)]
     finally:

@@ -12,6 +12,7 @@ shipped hull stay lazy (:meth:`Simulator._transfer`, cached per simulator). No m
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -69,6 +70,16 @@ def _steady(v, tables, steady):
     return steady
 
 
+@functools.lru_cache(maxsize=4)
+def _shipped_visor_pressure(z_low: float, z_top: float):
+    """(the shipped visor mesh, its pressure table from z_low to z_top): made once per process
+    (0.1 s) and shared, read only, by its Simulators (a campaign's cases differ in their sea and
+    speed, not in the visor)."""
+    from ..visor import visor_mesh
+    mesh = visor_mesh()
+    return mesh, L.PressureTable.from_mesh(mesh, z_low, z_top)
+
+
 def _pressure_and_bow(v, tables, attachments):
     """(pressure table, bow coefficients, relative-flow table) of the horizontal and bow models."""
     if v.horizontal_model != "pressure":
@@ -76,10 +87,9 @@ def _pressure_and_bow(v, tables, attachments):
     if v.mesh:
         from ..visor import validate_user_mesh
         mesh = validate_user_mesh(v.mesh)
+        pressure = L.PressureTable.from_mesh(mesh, tables.z_low, tables.z_top)
     else:
-        from ..visor import visor_mesh
-        mesh = visor_mesh()
-    pressure = L.PressureTable.from_mesh(mesh, tables.z_low, tables.z_top)
+        mesh, pressure = _shipped_visor_pressure(float(tables.z_low), float(tables.z_top))
     bow = flow = None
     if v.load_model == "bow":
         from ..bowload import RelativeFlowTable, load_bow_coefficients
