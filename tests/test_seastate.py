@@ -152,6 +152,27 @@ def test_a_cached_phasor_table_gives_the_bits_of_a_new_one():
     assert all(t.nbytes <= synthesis._TABLES_MAX_BYTES for t in synthesis._TABLES.values())
 
 
+def test_blocks_of_chunks_are_the_chunks_side_by_side():
+    """synthesize(block=k) yields k chunks an array, each computed as alone (its own phase
+    reference): the bytes of block=1 concatenated, a partial last chunk included."""
+    c = ss.draw_components("jonswap", 4.0, 8.0, seed=3)
+    we = c.encounter(15 * ss.KNOT, np.pi)
+    coeffs = {"eta": c.complex_amplitude, "pitch": 0.01j * c.complex_amplitude}
+    n, chunk = 10 * 1000 + 321, 1000
+
+    def run(block):
+        got = list(ss.synthesize(we, coeffs, 0.01, n, t0=17.0, chunk=chunk, block=block))
+        return got, [np.concatenate([g[0] for g in got]).tobytes()] + [
+            np.concatenate([g[1][k][j] for g in got]).tobytes() for k in coeffs for j in range(3)]
+
+    one, ref = run(1)
+    three, got = run(3)
+    assert [g[0].size for g in three] == [3000, 3000, 3000, 1321] and len(one) == 11
+    assert got == ref
+    with pytest.raises(VisorInputError, match="block"):
+        next(ss.synthesize(we, coeffs, 0.01, n, chunk=chunk, block=0))
+
+
 def test_encounter_frequency_direction():
     w = np.linspace(0.4, 1.7, 20)
     V = 15 * ss.KNOT

@@ -1,5 +1,7 @@
 """The MuJoCo hull-visor-lock model and the exact/fast simulation paths (visor_mj.sim)."""
 
+import copy
+
 import mujoco
 import numpy as np
 import pytest
@@ -210,6 +212,62 @@ def test_same_seed_same_output_bit_for_bit(base):
             np.testing.assert_array_equal(a.windows[v].values, b.windows[v].values)
     c = base.run(2, "fast", progress=False, hours=0.1)
     assert not np.array_equal(c.peaks["eta_m"][:5], a.peaks["eta_m"][:5])
+
+
+def _result_bytes(r):
+    """Every array of a run's result (peaks, minima, peak times, values at the F_Z peaks, windows)
+    and its events, as bytes: the strictest comparison (it tells -0.0 from 0.0)."""
+    arrs = [("peak_times", r.peak_times_s)]
+    for part in ("peaks", "minima", "at_fz_peak"):
+        arrs += [(f"{part}/{k}", v) for k, v in sorted(getattr(r, part).items())]
+    arrs += [(f"windows/{v}", r.windows[v].values) for v in r.windows.variables]
+    return {k: np.ascontiguousarray(v).tobytes() for k, v in arrs} | {"events": repr(r.events)}
+
+
+@pytest.mark.parametrize("caps_kN", [None, 150.0])
+def test_a_fast_block_of_several_chunks_gives_the_numbers_of_one(base, caps_kN):
+    """The fast path carries 4 synthesis chunks a block through the load chain: the same bytes as
+    one chunk a block, also where all the locks fail inside a block (at about 2,333 s, in the
+    fourth block's third chunk) and the run goes on with the opening visor."""
+    sim = base
+    if caps_kN is not None:
+        sim = Simulator(default_scenario().with_(
+            visor={"lock_capacity_kN": {k: caps_kN for k in ("atlantic", "side_port", "side_starboard")}}),
+            post_failure_s=5.0)
+    one = copy.copy(sim)
+    one.fast_block = 1
+    assert sim.fast_block == 4
+    hours = 0.5 if caps_kN is None else 0.7
+    a, b = sim.run(0, "fast", progress=False, hours=hours), one.run(0, "fast", progress=False, hours=hours)
+    if caps_kN is not None:
+        i_fail = a.metadata["failed_at_s"] / sim.dt
+        assert len(a.events) == 3 and 4 * 3 * sim.fast_chunk < i_fail < 4 * 4 * sim.fast_chunk
+    assert _result_bytes(a) == _result_bytes(b)
+
+
+def test_simulators_of_the_same_ship_speed_and_heading_share_their_raos():
+    """A Simulator of another Hs and bow wave (same seeds, ship, speed and heading) takes the RAOs
+    of a seed from the process's cache of strip-theory calls: the arrays of one raos call on those
+    frequencies; another speed makes its own call."""
+    from visor_mj.sim.simulate import _hull_sections, _strip_raos
+    from visor_mj.strip import raos
+
+    first = Simulator(default_scenario())
+    other = Simulator(default_scenario().with_(sea={"hs": 5.5}, ship={"bow_wave_m": 1.5}))
+    slower = Simulator(default_scenario().with_(ship={"speed_kn": 12.0}))
+    w = first.components(4).omega
+    a3, a5 = first._transfer(w)
+    before = _strip_raos.cache_info()
+    b3, b5 = other._transfer(w)
+    mid = _strip_raos.cache_info()
+    assert (mid.hits, mid.misses) == (before.hits + 1, before.misses)
+    assert b3 is a3 and b5 is a5 and not a3.flags.writeable
+    hull, sec = _hull_sections(first.sc.ship.sections)
+    fresh = raos(hull, w, first.speed, first.mu, warn=False, sections=sec,
+                 formulation=first.sc.ship.strip_formulation, unified=first.sc.ship.unified)
+    assert a3.tobytes() == np.asarray(fresh.heave).tobytes() and a5.tobytes() == np.asarray(fresh.pitch).tobytes()
+    c3, _ = slower._transfer(w)
+    assert _strip_raos.cache_info().misses == mid.misses + 1 and not np.array_equal(c3, a3)
 
 
 def test_calm_water_with_bow_wave_gives_steady_force_alone(base):

@@ -108,8 +108,8 @@ def iter_chunks(n_samples: int, chunk: int) -> Iterator[tuple[int, int]]:
         yield s, min(s + int(chunk), int(n_samples))
 
 
-def synthesize(omega_e, coeffs: Mapping[str, np.ndarray], dt: float, n: int, t0: float = 0.0,
-               chunk: int = 4096) -> Iterator[tuple[np.ndarray, dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]]]:
+def synthesize(omega_e, coeffs: Mapping[str, np.ndarray], dt: float, n: int, t0: float = 0.0, chunk: int = 4096,
+               block: int = 1) -> Iterator[tuple[np.ndarray, dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]]]:
     """Evaluate linear channels Re[Σ c_i exp(−iω_e,i t)] and two derivatives on t = t0 + j·dt.
 
     Parameters
@@ -117,17 +117,21 @@ def synthesize(omega_e, coeffs: Mapping[str, np.ndarray], dt: float, n: int, t0:
     omega_e : (N,) encounter frequencies, rad/s.
     coeffs : channel name -> (N,) complex amplitudes at t = 0 (e.g. η at x: A exp(ik(x cos μ + y sin μ));
         heave: R3·A; pitch: R5·A).
-    dt : time step, s. n : number of samples. chunk : samples per yielded chunk (bounds memory).
+    dt : time step, s. n : number of samples. chunk : samples per phase reference and product
+        (bounds memory). block : chunks per yielded array (each chunk computed as alone: the
+        same numbers whatever ``block``; the many-component path yields one chunk at a time).
 
     Yields
     ------
-    (t, {name: (value, d/dt, d²/dt²)}) per chunk.
+    (t, {name: (value, d/dt, d²/dt²)}) per block of chunks.
 
     Cost: one (m × 2N)·(2N × 3M) real matrix product per chunk of m samples (see module docstring).
     """
     dt = require_positive("dt", dt)
     if int(n) < 0:
         raise VisorInputError(f"number of samples must be >= 0, got {n}")
+    if int(block) < 1:
+        raise VisorInputError(f"block must be >= 1 chunk, got {block}")
     w = np.asarray(omega_e, dtype=float)
     names = list(coeffs)
     if not names:
@@ -155,10 +159,13 @@ def synthesize(omega_e, coeffs: Mapping[str, np.ndarray], dt: float, n: int, t0:
         return
     tau = np.arange(m_chunk) * dt
     basis = _phasor_table(w, dt, m_chunk)  # (m, 2N)
-    for s, e in iter_chunks(int(n), m_chunk):
-        ts = t0 + s * dt
-        Dj = np.exp(-1j * w * ts)[:, None] * D
-        R = np.concatenate([Dj.real, Dj.imag], axis=0)  # (2N, 3M)
-        out = np.ascontiguousarray((basis[: e - s] @ R).T)  # (3M, m): each channel one contiguous row
-        t = ts + tau[: e - s]
+    for bs, be in iter_chunks(int(n), m_chunk * int(block)):
+        out = np.empty((3 * M, be - bs))   # (3M, samples): each channel one contiguous row
+        t = np.empty(be - bs)
+        for s, e in iter_chunks(be - bs, m_chunk):
+            ts = t0 + (bs + s) * dt
+            Dj = np.exp(-1j * w * ts)[:, None] * D
+            R = np.concatenate([Dj.real, Dj.imag], axis=0)  # (2N, 3M)
+            out[:, s:e] = (basis[: e - s] @ R).T
+            t[s:e] = ts + tau[: e - s]
         yield t, {name: (out[i], out[M + i], out[2 * M + i]) for i, name in enumerate(names)}

@@ -121,7 +121,12 @@ class Simulator(Plant):
         self.horizontal = scenario.visor.horizontal_model
         self.chunk_n = max(1, int(round(chunk_s / self.dt)))
         self.fast_chunk = 16384
-        self._hull = self._sections = None     # the strip-theory hull, loaded on the first RAOs
+        #: Synthesis chunks that one fast-path block carries through the load chain (4 × 16,384
+        #: samples: a quarter of the numpy calls a sample). The numbers are those of one chunk a
+        #: block: the synthesis keeps its phase reference per chunk, the load chain is elementwise,
+        #: and the per-encounter peaks and the lock split stream (``tests/test_sim.py``). A
+        #: second-order sea keeps one chunk a block (its bound waves are summed per block).
+        self.fast_block = 4
         self._raos = None                      # the RAO cache of :meth:`_transfer`
 
     @classmethod
@@ -171,7 +176,9 @@ class Simulator(Plant):
         one direction per component (short-crested seas): the components are grouped by
         distinct heading, one ``raos`` call per group. Strip-theory results are cached per
         Simulator by (heading, ω), so the deterministic frequencies of ``discretisation =
-        "fine"`` are computed once for all runs. A user ``transfer`` callable takes ``(omega)``
+        "fine"`` are computed once for all runs, and each ``raos`` call per process
+        (:func:`_strip_raos`: Simulators of the same ship, speed and heading share the RAOs of the
+        same seeds). A user ``transfer`` callable takes ``(omega)``
         for the scenario's heading and must take ``(omega, heading_rad)`` for a short-crested sea
         (not cached)."""
         omega = np.asarray(omega, dtype=float)
@@ -179,21 +186,18 @@ class Simulator(Plant):
             return self.transfer(omega)
 
         def at(w, h):
-            if self.transfer is not None:
-                import inspect
-                try:
-                    two = len(inspect.signature(self.transfer).parameters) >= 2
-                except (TypeError, ValueError):
-                    two = True
-                if not two:
-                    raise VisorInputError("a short-crested sea needs a transfer callable of (omega, heading_rad)")
-                return self.transfer(w, h)
-            from ..strip import raos
-            if self._hull is None:
-                self._hull, self._sections = _hull_sections(self.sc.ship.sections)
-            r = raos(self._hull, w, self.speed, h, warn=False, sections=self._sections,
-                     formulation=self.sc.ship.strip_formulation, unified=self.sc.ship.unified)
-            return r.heave, r.pitch
+            if self.transfer is None:
+                sh = self.sc.ship
+                return _strip_raos(sh.sections, sh.strip_formulation, bool(sh.unified), float(self.speed), float(h),
+                                   np.ascontiguousarray(w, dtype=float).tobytes())
+            import inspect
+            try:
+                two = len(inspect.signature(self.transfer).parameters) >= 2
+            except (TypeError, ValueError):
+                two = True
+            if not two:
+                raise VisorInputError("a short-crested sea needs a transfer callable of (omega, heading_rad)")
+            return self.transfer(w, h)
 
         cache = self._raos
         if cache is None or len(cache) > 200000 or self.transfer is not None:
@@ -270,14 +274,16 @@ class Simulator(Plant):
             coeffs = Coefficients(coeffs, second_order=SecondOrderPoint(eta, we, k, theta))
         return we, coeffs
 
-    def kinematics(self, we, coeffs, t0: float, n: int, chunk: int | None = None):
+    def kinematics(self, we, coeffs, t0: float, n: int, chunk: int | None = None, block: int = 1):
         """Kinematics chunks on t = t0 + j·dt: the linear channels of ``coeffs`` by
-        :func:`visor_mj.seastate.synthesize`, plus (``sea.order = 2``) the second-order
-        elevation triple of ``coeffs.second_order`` added to η at the visor (and to the incident
-        wave, where ``[ship] swell_up`` makes η the disturbed surface)."""
+        :func:`visor_mj.seastate.synthesize` (``block`` of its chunks a yielded one), plus
+        (``sea.order = 2``: one chunk a block) the second-order elevation triple of
+        ``coeffs.second_order`` added to η at the visor (and to the incident wave, where
+        ``[ship] swell_up`` makes η the disturbed surface)."""
         from ..seastate import synthesize
         so = getattr(coeffs, "second_order", None)
-        for t, ch in synthesize(we, coeffs, self.dt, n, t0=t0, chunk=chunk or self.chunk_n):
+        for t, ch in synthesize(we, coeffs, self.dt, n, t0=t0, chunk=chunk or self.chunk_n,
+                                block=block if so is None else 1):
             flow = (ch["u_x"][0], ch["w"][0]) if "u_x" in ch else None
             eta, inc = ch["eta"], ch.get("eta_incident")
             if so is not None and t.size:
@@ -383,7 +389,7 @@ class Simulator(Plant):
         failure = None
         post = None
         lost_at = None
-        gen = self.kinematics(we, coeffs, 0.0, n_total, chunk=chunk)
+        gen = self.kinematics(we, coeffs, 0.0, n_total, chunk=chunk, block=self.fast_block if method == "fast" else 1)
         done = False
         while not done:
             kins = []
@@ -542,6 +548,25 @@ def _hull_sections(sections: str):
 
     hull = load_offsets(ESTONIA_DIR / "estonia.toml")
     return hull, section_data(hull, warn=False, lcg=hydrostatics(hull).lcg_m, sections=sections)
+
+
+@functools.lru_cache(maxsize=1024)
+def _strip_raos(sections: str, formulation: str, unified: bool, speed_mps: float, heading_rad: float,
+                omega: bytes):
+    """Heave (m/m) and pitch (rad/m) RAOs of the shipped hull at the frequencies ``omega`` (float64
+    bytes): one :func:`visor_mj.strip.raos` call, kept per process (read-only arrays). Simulators
+    of the same ship, speed and heading share the RAOs of the same frequencies: a campaign's cases
+    that differ only in Hs or bow wave (their seeds are the same), a sweep's cells over Hs. It is
+    the same call, so the same bits as one made anew."""
+    from ..strip import raos
+
+    hull, sec = _hull_sections(sections)
+    r = raos(hull, np.frombuffer(omega, dtype=float), speed_mps, heading_rad, warn=False, sections=sec,
+             formulation=formulation, unified=unified)
+    out = np.array(r.heave, dtype=complex), np.array(r.pitch, dtype=complex)
+    for a in out:
+        a.flags.writeable = False
+    return out
 
 
 def _scenario_key(scenario: Scenario, *, seeds: bool, output: bool) -> str:
