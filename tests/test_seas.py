@@ -190,14 +190,16 @@ def sim_short():
 
 
 def test_short_crested_raos_at_each_heading(sim_short):
+    from visor_mj.sim.simulate import _hull_sections
     from visor_mj.strip import raos
     sim = sim_short
+    hull, sections = _hull_sections(sim.sc.ship.sections)
     c = sim.components(0)
     we, co = sim.coefficients(c)
     th = sim.mu + c.direction
     np.testing.assert_allclose(we, c.omega - c.k * sim.speed * np.cos(th))
     for i in (0, 3, 7):
-        r = raos(sim._hull, c.omega[i:i + 1], sim.speed, float(th[i]), warn=False, sections=sim._sections)
+        r = raos(hull, c.omega[i:i + 1], sim.speed, float(th[i]), warn=False, sections=sections)
         assert co["heave"][i] == pytest.approx(r.heave[0] * c.complex_amplitude[i], rel=1e-12)
         assert co["pitch"][i] == pytest.approx(r.pitch[0] * c.complex_amplitude[i], rel=1e-12)
     x_b = __import__("visor_mj").loads.X_B
