@@ -190,7 +190,7 @@ def sim_short():
 
 
 def test_short_crested_raos_at_each_heading(sim_short):
-    from visor_mj.sim.simulate import _hull_sections
+    from visor_mj.sim.inputs import shipped_hull_sections as _hull_sections
     from visor_mj.strip import raos
     sim = sim_short
     hull, sections = _hull_sections(sim.sc.ship.sections)

@@ -249,7 +249,8 @@ def test_simulators_of_the_same_ship_speed_and_heading_share_their_raos():
     """A Simulator of another Hs and bow wave (same seeds, ship, speed and heading) takes the RAOs
     of a seed from the process's cache of strip-theory calls: the arrays of one raos call on those
     frequencies; another speed makes its own call."""
-    from visor_mj.sim.simulate import _hull_sections, _strip_raos
+    from visor_mj.sim.inputs import shipped_hull_raos as _strip_raos
+    from visor_mj.sim.inputs import shipped_hull_sections as _hull_sections
     from visor_mj.strip import raos
 
     first = Simulator(default_scenario())

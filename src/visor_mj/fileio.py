@@ -127,19 +127,40 @@ def _by_first_engine(write):
     raise VisorInputError("cannot write NetCDF (" + "; ".join(errors) + ")")
 
 
+@contextmanager
+def _signals_held():
+    """SIGINT and SIGTERM held back while a C library writes a file (in the main thread; elsewhere
+    nothing to do: Python runs its handlers there). netCDF4 and HDF5 cut in the middle of a write by
+    the exception of a signal handler can hang (a campaign worker told to stop did, until it was
+    killed, leaving its partial temporary file): the signal is delivered when the write is done."""
+    import signal
+
+    if threading.current_thread() is not threading.main_thread() or not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
 def netcdf_bytes(ds) -> bytes:
     """The NetCDF file of the xarray Dataset ``ds`` as bytes, by the first of :data:`NETCDF_ENGINES`
     that writes it; VisorInputError if none does (for files that fit in memory several times:
     else :func:`write_netcdf`)."""
-    return _by_first_engine(lambda eng: bytes(ds.to_netcdf(engine=eng)))
+    with _signals_held():
+        return _by_first_engine(lambda eng: bytes(ds.to_netcdf(engine=eng)))
 
 
 def write_netcdf(ds, path, label: str | None = None) -> None:
     """Write the xarray Dataset ``ds`` to the NetCDF file ``path``, atomically (:func:`atomic_path`:
     an error or an interrupt leaves the old file, if any, and no partial one), by the first of
     :data:`NETCDF_ENGINES` that writes it; a one-line VisorInputError if none does. The file is
-    written on disk, not in memory first (a full-series file may be hundreds of MB)."""
-    with atomic_path(path, label=label) as tmp:
+    written on disk, not in memory first (a full-series file may be hundreds of MB). A Ctrl-C or a
+    SIGTERM during the write takes effect when it is done (:func:`_signals_held`), and the
+    temporary file is then removed."""
+    with atomic_path(path, label=label) as tmp, _signals_held():
         _by_first_engine(lambda eng: ds.to_netcdf(tmp, engine=eng))
 
 

@@ -8,7 +8,8 @@ calibrated stagnation model, times ``steady_force_scale``), the attachment set (
 attachments``), the lock stiffnesses and capacities (SI) and the hinge capacity, and, for
 ``horizontal_model = "pressure"``, the pressure table of the visor mesh and (``load_model =
 "bow"``) the wetted-bow coefficients and the relative-flow table. The strip-theory RAOs of the
-shipped hull stay lazy (:meth:`Simulator._transfer`, cached per simulator). No mujoco.
+shipped hull stay lazy: :meth:`Simulator._transfer` asks :func:`shipped_hull_raos` for them, one
+call a set of frequencies kept per process, on the hull of :func:`shipped_hull_sections`. No mujoco.
 """
 from __future__ import annotations
 
@@ -19,7 +20,7 @@ import numpy as np
 
 from .. import loads as L
 
-__all__ = ["SimulatorInputs", "resolve_inputs", "scenario_attachments"]
+__all__ = ["SimulatorInputs", "resolve_inputs", "scenario_attachments", "shipped_hull_sections", "shipped_hull_raos"]
 
 
 @dataclass
@@ -127,3 +128,34 @@ def resolve_inputs(scenario, *, tables=None, transfer=None, attachments=None, st
     return SimulatorInputs(tables=tables, fast_tables=fast, steady=steady, attachments=attachments,
                            lock_stiffness=stiff, lock_capacity=caps, hinge_capacity=hinge, transfer=transfer,
                            pressure=pressure, bow=bow, flow=flow)
+
+
+@functools.lru_cache(maxsize=4)
+def shipped_hull_sections(sections: str):
+    """The shipped hull and its section maps of kind ``sections`` (close-fit takes about 1 s):
+    made once per process and shared, read only, by its Simulators."""
+    from ..hull import hydrostatics, load_offsets
+    from ..paths import ESTONIA_DIR
+    from ..strip import section_data
+
+    hull = load_offsets(ESTONIA_DIR / "estonia.toml")
+    return hull, section_data(hull, warn=False, lcg=hydrostatics(hull).lcg_m, sections=sections)
+
+
+@functools.lru_cache(maxsize=1024)
+def shipped_hull_raos(sections: str, formulation: str, unified: bool, speed_mps: float, heading_rad: float,
+                      omega: bytes):
+    """Heave (m/m) and pitch (rad/m) RAOs of the shipped hull at the frequencies ``omega`` (float64
+    bytes): one :func:`visor_mj.strip.raos` call, kept per process (read-only arrays). Simulators
+    of the same ship, speed and heading share the RAOs of the same frequencies: a campaign's cases
+    that differ only in Hs or bow wave (their seeds are the same), a sweep's cells over Hs. It is
+    the same call, so the same bits as one made anew."""
+    from ..strip import raos
+
+    hull, sec = shipped_hull_sections(sections)
+    r = raos(hull, np.frombuffer(omega, dtype=float), speed_mps, heading_rad, warn=False, sections=sec,
+             formulation=formulation, unified=unified)
+    out = np.array(r.heave, dtype=complex), np.array(r.pitch, dtype=complex)
+    for a in out:
+        a.flags.writeable = False
+    return out

@@ -44,7 +44,6 @@ exact and fast reactions), :mod:`.locks` (the lock split and the failure events)
 from __future__ import annotations
 
 import copy as _copy
-import functools
 import math
 import os
 import time as _time
@@ -58,7 +57,7 @@ from ..parallel import single_blas_thread
 from ..provenance import versions
 from ..scenario import Scenario
 from . import locks, observers
-from .inputs import SimulatorInputs, resolve_inputs
+from .inputs import SimulatorInputs, resolve_inputs, shipped_hull_raos
 from .inputs import scenario_attachments as _attachments  # noqa: F401  (the old private name)
 from .observers import _Peaks  # noqa: F401  (re-exported: sim.failure, tests)
 from .plant import Plant
@@ -177,8 +176,8 @@ class Simulator(Plant):
         distinct heading, one ``raos`` call per group. Strip-theory results are cached per
         Simulator by (heading, ω), so the deterministic frequencies of ``discretisation =
         "fine"`` are computed once for all runs, and each ``raos`` call per process
-        (:func:`_strip_raos`: Simulators of the same ship, speed and heading share the RAOs of the
-        same seeds). A user ``transfer`` callable takes ``(omega)``
+        (:func:`visor_mj.sim.inputs.shipped_hull_raos`: Simulators of the same ship, speed and
+        heading share the RAOs of the same seeds). A user ``transfer`` callable takes ``(omega)``
         for the scenario's heading and must take ``(omega, heading_rad)`` for a short-crested sea
         (not cached)."""
         omega = np.asarray(omega, dtype=float)
@@ -188,8 +187,8 @@ class Simulator(Plant):
         def at(w, h):
             if self.transfer is None:
                 sh = self.sc.ship
-                return _strip_raos(sh.sections, sh.strip_formulation, bool(sh.unified), float(self.speed), float(h),
-                                   np.ascontiguousarray(w, dtype=float).tobytes())
+                return shipped_hull_raos(sh.sections, sh.strip_formulation, bool(sh.unified), float(self.speed),
+                                         float(h), np.ascontiguousarray(w, dtype=float).tobytes())
             import inspect
             try:
                 two = len(inspect.signature(self.transfer).parameters) >= 2
@@ -536,37 +535,6 @@ class Simulator(Plant):
 
 
 _LAST: dict = {}
-
-
-@functools.lru_cache(maxsize=4)
-def _hull_sections(sections: str):
-    """The shipped hull and its section maps of kind ``sections`` (close-fit takes about 1 s):
-    made once per process and shared, read only, by its Simulators."""
-    from ..hull import hydrostatics, load_offsets
-    from ..paths import ESTONIA_DIR
-    from ..strip import section_data
-
-    hull = load_offsets(ESTONIA_DIR / "estonia.toml")
-    return hull, section_data(hull, warn=False, lcg=hydrostatics(hull).lcg_m, sections=sections)
-
-
-@functools.lru_cache(maxsize=1024)
-def _strip_raos(sections: str, formulation: str, unified: bool, speed_mps: float, heading_rad: float,
-                omega: bytes):
-    """Heave (m/m) and pitch (rad/m) RAOs of the shipped hull at the frequencies ``omega`` (float64
-    bytes): one :func:`visor_mj.strip.raos` call, kept per process (read-only arrays). Simulators
-    of the same ship, speed and heading share the RAOs of the same frequencies: a campaign's cases
-    that differ only in Hs or bow wave (their seeds are the same), a sweep's cells over Hs. It is
-    the same call, so the same bits as one made anew."""
-    from ..strip import raos
-
-    hull, sec = _hull_sections(sections)
-    r = raos(hull, np.frombuffer(omega, dtype=float), speed_mps, heading_rad, warn=False, sections=sec,
-             formulation=formulation, unified=unified)
-    out = np.array(r.heave, dtype=complex), np.array(r.pitch, dtype=complex)
-    for a in out:
-        a.flags.writeable = False
-    return out
 
 
 def _scenario_key(scenario: Scenario, *, seeds: bool, output: bool) -> str:
