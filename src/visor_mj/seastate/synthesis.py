@@ -146,8 +146,7 @@ def synthesize(omega_e, coeffs: Mapping[str, np.ndarray], dt: float, n: int, t0:
         # many components: the same product over sub-blocks of a table of at most _BASIS_MAX
         # entries per half (bounded memory at any N; the yielded chunks are unchanged)
         m_sub = max(16, _BASIS_SUB // w.size)
-        arg = np.outer(np.arange(m_sub) * dt, w)
-        basis = np.concatenate([np.cos(arg), np.sin(arg)], axis=1)
+        basis = _phasor_table(w, dt, m_sub)
         tau = np.arange(m_chunk) * dt
         for s, e in iter_chunks(int(n), m_chunk):
             out = np.empty((e - s, 3 * M))
