@@ -168,6 +168,52 @@ def test_bootstrap_band_covers_the_true_level_about_90_percent():
     assert stats.run_levels(runs, [1e-3, 1e-4]).shape == (6, 2)
 
 
+def _resampled_band(runs, p, n_boot, seed, conf=0.9):
+    """The stratified bootstrap band by its definition: each replica resamples each run's
+    encounters with replacement (``rng.integers(0, n, n)`` run after run), pools them and fits the
+    log-linear tail; the band is the central ``conf`` of the replicas' levels."""
+    rng = np.random.default_rng(seed)
+    reps = [stats.level_at(np.concatenate([r[rng.integers(0, r.size, r.size)] for r in runs]), p)
+            for _ in range(n_boot)]
+    return np.moveaxis(np.nanquantile(np.asarray(reps, float), [(1 - conf) / 2, (1 + conf) / 2], axis=0), 0, -1)
+
+
+def test_bootstrap_bands_counted_together_are_the_bands_of_the_resamples_bit_for_bit():
+    """level_bands counts each replica's draws once for all the channels of the same run lengths
+    and reads each replica's tail off the largest maxima: the same numbers, to the last bit, as
+    resampling and fitting each replica of each channel (ties, zeros, a short record whose tail is
+    the 10 largest, one run or six, a probability or two)."""
+    rng = np.random.default_rng(4)
+    sizes = [1500, 1480, 1530, 1511, 1499, 1502]
+    channels = [[rng.exponential(1.0, n) for n in sizes],
+                [np.round(rng.gumbel(0.0, 1.0, n), 1) for n in sizes],           # many ties
+                [np.where(rng.random(n) < 0.995, 0.0, rng.exponential(1.0, n)) for n in sizes],
+                [rng.exponential(2.0, 40), rng.exponential(2.0, 45)],            # k = 10 of 85
+                [rng.rayleigh(1.0, 3000)]]
+    for p in (1e-3, np.array([1e-3, 1e-4])):
+        got = stats.level_bands(channels, p, n_boot=60, seed=3)
+        for runs, g in zip(channels, got):
+            want = _resampled_band(runs, p, 60, 3)
+            assert g.shape == want.shape
+            assert np.array_equal(g.view(np.int64), want.view(np.int64))
+        assert np.array_equal(stats.level_band(channels[0], p, n_boot=60, seed=3), got[0])
+
+
+def test_a_replica_that_draws_few_of_the_largest_maxima_is_sorted_in_full():
+    """The tail of a replica is read off the m largest maxima; a replica holding fewer than k + 1
+    of those (here none) still gives the k + 1 largest of its resample."""
+    from visor_mj.stats.extremes import _replica_tails
+
+    rng = np.random.default_rng(2)
+    v = rng.exponential(1.0, 400)
+    k = 10
+    counts = rng.integers(0, 3, (3, v.size)).astype(np.int32)
+    counts[1, np.argsort(v)[-70:]] = 0                # replica 1 draws none of the 70 largest
+    for x, c in zip(_replica_tails(v, counts, k), counts):
+        want = np.sort(np.repeat(v, c))[::-1][: k + 1]
+        assert np.array_equal(x, want)
+
+
 def test_bad_probabilities_and_empty_records_raise():
     with pytest.raises(VisorInputError):
         stats.level_at(np.arange(100.0), 0.0)

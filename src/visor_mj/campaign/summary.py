@@ -56,18 +56,21 @@ def pkey(p: float) -> str:
     return f"p{p:.0e}".replace("e-0", "e-")
 
 
-def channel_levels(runs: list[np.ndarray], n_boot: int = N_BOOT, seed: int = 0) -> dict:
+def channel_levels(runs: list[np.ndarray], n_boot: int = N_BOOT, seed: int = 0, band=None) -> dict:
     """Levels of one channel at :data:`PROBS` from its runs' per-encounter maxima (one array a run).
 
     ``{"p1e-3": level, "p1e-3_band": [lo, hi], "p1e-3_empirical", "p1e-3_weibull", "p1e-3_runs",
     ..., "tail_u", "tail_p_u", "tail_sigma", "tail_points", "max"}``: the log-linear tail level of
     the pooled runs with its 90 % bootstrap band, the empirical and Weibull levels (None where not
-    defined) and the level of each run alone.
+    defined) and the level of each run alone. ``band``: that bootstrap band, already computed
+    (:func:`visor_mj.stats.level_bands` of several channels at once), else None.
     """
     pooled = np.concatenate(runs)
     fit = stats.tail_fit_loglinear(pooled)
     lv = np.atleast_1d(fit.level_at(np.array(PROBS)))
-    band = np.atleast_2d(stats.level_band(runs, np.array(PROBS), n_boot=n_boot, seed=seed))
+    if band is None:
+        band = stats.level_band(runs, np.array(PROBS), n_boot=n_boot, seed=seed)
+    band = np.atleast_2d(band)
     emp = np.atleast_1d(stats.empirical_level(pooled, np.array(PROBS)))
     try:
         wb = np.atleast_1d(stats.weibull_fit(pooled).level_at(np.array(PROBS)))
@@ -110,8 +113,10 @@ def summarize_case(spec: CaseSpec | dict, peaks_runs: list[dict], durations_s: l
     row["encounters_per_run"] = n_enc
     row["encounters_per_24h"] = stats.encounters_per_24h(int(np.sum(n_enc)), total_s)
     chans = _level_channels(peaks_runs[0].keys())
-    per = {c: channel_levels([np.asarray(r[c], dtype=float) for r in peaks_runs], n_boot=n_boot, seed=seed)
-           for c in chans}
+    runs = {c: [np.asarray(r[c], dtype=float) for r in peaks_runs] for c in chans}
+    # the bands of all the channels together: one draw of the bootstrap's resamples for them all
+    bands = stats.level_bands(list(runs.values()), np.array(PROBS), n_boot=n_boot, seed=seed)
+    per = {c: channel_levels(runs[c], n_boot=n_boot, seed=seed, band=b) for c, b in zip(chans, bands)}
     row["channels"] = per
     f = per["fz_kN"]
     row["fz_p1e-3_kN"] = f["p1e-3"]

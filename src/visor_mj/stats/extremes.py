@@ -16,7 +16,7 @@ import numpy as np
 from ..errors import VisorInputError, require_positive
 
 __all__ = ["P_TAIL_DEFAULT", "MIN_TAIL_POINTS", "FewPointsWarning", "exceedance", "empirical_level", "TailFit",
-           "tail_fit_loglinear", "WeibullTailFit", "weibull_fit", "level_at", "run_levels", "level_band",
+           "tail_fit_loglinear", "WeibullTailFit", "weibull_fit", "level_at", "run_levels", "level_band", "level_bands",
            "encounters_per_24h", "sspa_level"]
 
 #: Default tail: the encounters whose plotting-position exceedance probability is <= 1e-2, i.e.
@@ -85,16 +85,33 @@ def empirical_level(peaks, p) -> np.ndarray:
     return out if out.ndim else float(out)
 
 
-def _tail(peaks, p_tail, min_points):
-    """The k+1 largest values, descending (only these are sorted), n and k."""
-    x = _clean(peaks)
-    n = x.size
+def _tail_size(n: int, p_tail: float, min_points: int) -> int:
+    """k, the number of maxima in the tail of ``n`` (:func:`tail_fit_loglinear`); the threshold is the (k+1)-th."""
     k = max(int(np.floor(p_tail * (n + 1))), min(min_points, n - 1))
     k = min(k, n - 1)
     if k < 2:
         raise VisorInputError(f"too few encounters ({n}) for a tail fit")
-    top = -np.partition(-x, k)[: k + 1]
-    return np.sort(top)[::-1], n, k
+    return k
+
+
+def _tail(peaks, p_tail, min_points):
+    """The k+1 largest values, descending (only these are sorted), n and k."""
+    x = _clean(peaks)
+    n = x.size
+    k = _tail_size(n, p_tail, min_points)
+    return _largest(x, k), n, k
+
+
+def _largest(x, k: int):
+    """The k+1 largest values of ``x``, descending (only these are sorted)."""
+    return np.sort(-np.partition(-x, k)[: k + 1])[::-1]
+
+
+def _mle_sigma(x, k: int) -> float:
+    """The MLE of the log-linear tail of the k+1 largest maxima ``x``, descending: the mean
+    excess of the k above the threshold ``x[k]`` (0 for a constant tail)."""
+    sigma = float(np.mean(x[:k] - float(x[k])))
+    return sigma if sigma > 0 else 0.0
 
 
 @dataclass(frozen=True)
@@ -144,11 +161,10 @@ def tail_fit_loglinear(peaks, p_tail: float = P_TAIL_DEFAULT, method: str = "mle
     if not 0 < p_tail < 1:
         raise VisorInputError(f"p_tail must be in (0, 1), got {p_tail}")
     x, n, k = _tail(peaks, p_tail, min_points)
-    top = x[:k]
     u = float(x[k])
     p_u = (k + 1) / (n + 1.0)
     if method == "mle":
-        sigma = float(np.mean(top - u))
+        sigma = _mle_sigma(x, k)
     elif method == "lsq":
         lp = -np.log(np.arange(1, k + 2) / (n + 1.0))      # ranks 1..k+1 incl. threshold
         A = np.column_stack([np.ones(k + 1), lp])
@@ -279,12 +295,84 @@ def level_band(peaks_per_run, p, method: str = "loglinear", conf: float = 0.9,
         return np.moveaxis(np.nanquantile(lv, q, axis=0), 0, -1)
     if kind != "bootstrap":
         raise VisorInputError(f"kind must be 'bootstrap' or 'runs', got {kind!r}")
+    if method == "loglinear":
+        return level_bands([runs], p, conf, n_boot, seed, p_tail)[0]
     rng = np.random.default_rng(seed)
     reps = []
     for _ in range(n_boot):
         sample = np.concatenate([r[rng.integers(0, r.size, r.size)] for r in runs])
         reps.append(level_at(sample, p, method, p_tail))
     return np.moveaxis(np.nanquantile(np.asarray(reps, dtype=float), q, axis=0), 0, -1)
+
+
+#: The most bootstrap draw counts held at once (int32 values: 16 MiB); the replicas go in blocks.
+_COUNTS_MAX = 1 << 22
+
+
+def _draw_counts(sizes: tuple, n_boot: int, seed: int):
+    """Yield blocks ``(n, sum(sizes))`` (int32) of how often each encounter of the pooled runs is
+    drawn in each replica of the stratified bootstrap of :func:`level_band`. The draws are those
+    of ``rng.integers(0, n_i, n_i)``, run after run and replica after replica, of one
+    ``default_rng(seed)``: the stream that resampling the runs one replica at a time draws."""
+    rng = np.random.default_rng(seed)
+    off = np.concatenate([[0], np.cumsum(sizes)]).astype(int)
+    per = max(1, _COUNTS_MAX // max(int(off[-1]), 1))
+    for b0 in range(0, n_boot, per):
+        block = np.empty((min(per, n_boot - b0), int(off[-1])), dtype=np.int32)
+        for row in block:
+            for i, n in enumerate(sizes):
+                row[off[i]:off[i + 1]] = np.bincount(rng.integers(0, n, n), minlength=n)
+        yield block
+
+
+def _replica_tails(v, counts, k: int):
+    """The k+1 largest values, descending, of each replica of the pooled maxima ``v`` (replica
+    ``b`` holds ``v[j]`` ``counts[b, j]`` times): what :func:`_tail` gives of that resample. They
+    are read off the m = 3 (k + 1) + 32 largest values of ``v``; a replica that drew fewer than
+    k + 1 of those (almost never) is sorted in full."""
+    m = min(v.size, 3 * (k + 1) + 32)
+    top = np.argpartition(-v, m - 1)[:m] if m < v.size else np.arange(v.size)
+    top = top[np.argsort(-v[top], kind="stable")]
+    vals, ct = v[top], counts[:, top]
+    enough = ct.sum(axis=1) >= k + 1
+    for b, c in enumerate(ct):
+        yield np.repeat(vals, c)[: k + 1] if enough[b] else _largest(np.repeat(v, counts[b]), k)
+
+
+def level_bands(channels, p, conf: float = 0.9, n_boot: int = 200, seed: int = 0,
+                p_tail: float = P_TAIL_DEFAULT) -> list[np.ndarray]:
+    """The bootstrap band of :func:`level_band` (log-linear tail) of each item of ``channels``,
+    each a list of per-run maxima: the same values, computed together.
+
+    The resamples are counted rather than drawn: how often each replica draws each encounter
+    comes from the seeded stream once for all the channels whose runs have the same lengths (the
+    channels of one case), and a replica's tail is read off the channel's few largest maxima
+    (:func:`_replica_tails`), so that only the k + 1 largest of a replica are sorted. Its level
+    is then the arithmetic of :func:`tail_fit_loglinear` and :meth:`TailFit.level_at` on those."""
+    if not 0 < conf < 1:
+        raise VisorInputError(f"conf must be in (0, 1), got {conf}")
+    if not 0 < p_tail < 1:
+        raise VisorInputError(f"p_tail must be in (0, 1), got {p_tail}")
+    p = _check_p(p)
+    q = [(1 - conf) / 2, (1 + conf) / 2]
+    pooled = [np.concatenate([_clean(r) for r in runs]) for runs in channels]
+    groups: dict[tuple, list[int]] = {}
+    for c, runs in enumerate(channels):
+        groups.setdefault(tuple(np.size(r) for r in runs), []).append(c)
+    out: list = [None] * len(pooled)
+    for sizes, members in groups.items():
+        n = int(sum(sizes))
+        k = _tail_size(n, p_tail, MIN_TAIL_POINTS)
+        log_p = np.log(((k + 1) / (n + 1.0)) / p)          # TailFit.level_at: u + sigma ln(p_u / p)
+        reps: dict[int, list] = {c: [] for c in members}
+        for counts in _draw_counts(sizes, int(n_boot), seed):
+            for c in members:
+                for x in _replica_tails(pooled[c], counts, k):
+                    lv = float(x[k]) + _mle_sigma(x, k) * log_p
+                    reps[c].append(lv if np.ndim(lv) else float(lv))
+        for c in members:
+            out[c] = np.moveaxis(np.nanquantile(np.asarray(reps[c], dtype=float), q, axis=0), 0, -1)
+    return out
 
 
 def encounters_per_24h(n_encounters: int, duration_s: float) -> float:
