@@ -170,3 +170,52 @@ def test_write_netcdf_is_atomic_and_falls_back_to_the_next_engine(tmp_path, monk
         fileio.write_netcdf(ds, p)
     assert "\n" not in str(err.value)
     assert p.read_bytes() == old and sorted(q.name for q in tmp_path.iterdir()) == ["sweep.nc"]
+
+
+def test_figures_drawn_by_the_shared_renderer_are_the_bytes_of_their_own_renderers():
+    """fileio's figures share one Agg renderer per size and dpi (texts measured once for all of
+    them): a figure laid out and drawn after others of its size is byte for byte the figure that
+    matplotlib's own renderers draw, and it keeps no hold on the shared renderer afterwards."""
+    import io
+
+    import matplotlib
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+    from matplotlib.layout_engine import TightLayoutEngine
+
+    def figure(scale):
+        fig, ax = plt.subplots(1, 2, figsize=(6, 3))
+        x = np.linspace(0.0, 5.0 * scale, 200)
+        ax[0].semilogy(x, np.exp(-x), ".", ms=2, label=f"exp, scale {scale:g}")   # mathtext tick labels
+        ax[0].legend(fontsize=7)
+        ax[1].plot(x, np.sin(x) * 1e3 * scale)
+        ax[1].set(xlabel="time [s]", ylabel="force [kN]")
+        fig.suptitle(f"figure {scale:g}")
+        return fig
+
+    def own(fig):                                     # matplotlib alone: its layout, its renderers
+        TightLayoutEngine(rect=None).execute(fig)
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=110)
+        return vars(fig.subplotpars).copy(), buf.getvalue()
+
+    def shared(fig):
+        fileio.tight_layout(fig)
+        return vars(fig.subplotpars).copy(), fileio.figure_bytes(fig)
+
+    vars(fileio._RENDERERS).pop("by_key", None)      # this thread's renderers: none yet
+    figs = []
+    try:
+        for scale in (1.0, 2.0, 3.0):
+            figs += [figure(scale), figure(scale)]
+            want, got = own(figs[-2]), shared(figs[-1])
+            assert got[0] == want[0]
+            assert got[1] == want[1]
+        pool = vars(fileio._RENDERERS)["by_key"]
+        assert len(pool) == 2                         # one at the layout's dpi, one at the file's
+        for fig in figs[1::2]:
+            assert "get_renderer" not in vars(fig.canvas)
+            assert all(getattr(fig.canvas, "renderer", None) is not r for r in pool.values())
+    finally:
+        for fig in figs:
+            plt.close(fig)

@@ -98,14 +98,64 @@ def atomic_write_text(path, text: str, label: str | None = None) -> None:
     atomic_write_bytes(path, text.encode("utf-8"), label=label)
 
 
+#: The Agg renderers that this thread's figures share, by (width, height, dpi) (:func:`_shared_renderer`).
+_RENDERERS = threading.local()
+#: The most renderers kept per thread (a renderer of a 1,000 × 700 pixel figure holds 2.8 MB).
+_RENDERERS_MAX = 8
+
+
+@contextmanager
+def _shared_renderer(fig):
+    """``fig`` measured and drawn, inside the context, by the Agg renderer of its size and dpi that
+    the figures of this thread share, not by one of its own.
+
+    matplotlib keeps the sizes of texts (and its parsed tick labels) per renderer, and an Agg
+    canvas makes a new renderer for each figure and each change of dpi: every figure measured its
+    labels twice, at its dpi for the layout and at the file's for the drawing. A shared renderer
+    measures a text once for all the figures; a drawing starts by clearing the renderer (Agg's
+    ``draw``), and a size is the same whichever renderer measures it, so the pixels are those of
+    a renderer of the figure's own (a test compares the bytes). A canvas that is not plain Agg
+    is left as it is."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg, RendererAgg
+
+    canvas = fig.canvas
+    if getattr(type(canvas), "get_renderer", None) is not FigureCanvasAgg.get_renderer or "get_renderer" in vars(canvas):
+        yield
+        return
+    pool = vars(_RENDERERS).setdefault("by_key", {})
+
+    def get_renderer():
+        w, h = canvas.get_width_height(physical=True)
+        key = (w, h, canvas.figure.dpi)
+        if key not in pool:
+            if len(pool) >= _RENDERERS_MAX:
+                pool.clear()
+            pool[key] = RendererAgg(w, h, canvas.figure.dpi)
+        canvas.renderer = pool[key]
+        return canvas.renderer
+
+    own = vars(canvas).get("renderer")
+    canvas.get_renderer = get_renderer
+    try:
+        yield
+    finally:
+        del canvas.get_renderer
+        if own is None:          # the figure keeps no renderer that other figures draw on
+            vars(canvas).pop("renderer", None)
+        else:
+            canvas.renderer = own
+
+
 def tight_layout(fig) -> None:
     """What ``fig.tight_layout()`` does (the same engine, ``rect=None`` as there: one pass), without
     the placeholder layout engine it leaves on the figure: with one, ``savefig`` draws the whole
     figure once more (to lay it out again) before it draws it into the file. The same subplot
-    parameters, so the same pixels, in about half the time."""
+    parameters, so the same pixels, in about half the time. Measured by the shared renderer of
+    :func:`_shared_renderer`."""
     from matplotlib.layout_engine import TightLayoutEngine
 
-    TightLayoutEngine(rect=None).execute(fig)
+    with _shared_renderer(fig):
+        TightLayoutEngine(rect=None).execute(fig)
 
 
 #: The xarray engines of a NetCDF file, in the order tried: netCDF4 (the Unidata library: it writes
@@ -165,9 +215,11 @@ def write_netcdf(ds, path, label: str | None = None) -> None:
 
 
 def figure_bytes(fig, fmt: str = "png", dpi=110) -> bytes:
-    """The file of a matplotlib figure in the format ``fmt`` (a suffix without the dot), as bytes."""
+    """The file of a matplotlib figure in the format ``fmt`` (a suffix without the dot), as bytes
+    (drawn by the shared renderer of :func:`_shared_renderer`)."""
     buf = io.BytesIO()
-    fig.savefig(buf, format=fmt, dpi=dpi)
+    with _shared_renderer(fig):
+        fig.savefig(buf, format=fmt, dpi=dpi)
     return buf.getvalue()
 
 
