@@ -47,13 +47,13 @@ def _same_outputs(a: Path, b: Path) -> None:
 
 @pytest.mark.slow
 def test_the_pooled_campaign_writes_what_the_case_after_case_campaign_writes_and_resumes(tmp_path):
-    cases = campaign.resolve_cases(["1", "9"])
+    cases = campaign.resolve_cases(["1", "7", "9"])       # 1 and 7: one bundle a seed (test below)
     kw = dict(hours=0.05, runs=2, progress=False, figures=False, ensemble=2, log=lambda m: None)
     campaign.run_campaign(cases, tmp_path / "serial", workers=1, **kw)
     campaign.run_campaign(cases, tmp_path / "pool", workers=2, **kw)
     _same_outputs(tmp_path / "serial", tmp_path / "pool")
     # an interrupted pooled campaign: a run, a member run, a level file and a summary lost
-    c1, c9 = (campaign.case_dir(tmp_path / "pool", s) for s in cases)
+    c1, c9 = (campaign.case_dir(tmp_path / "pool", s) for s in (cases[0], cases[2]))
     for f in (c1 / "run1.npz", c1 / "summary.json", c9 / "levels.npz", c9 / "ensemble" / "m1_run0.npz",
               c9 / "summary.json"):
         f.unlink()
@@ -105,3 +105,33 @@ def test_a_ctrl_c_stops_the_pooled_campaign_in_one_line_and_it_resumes(tmp_path)
     assert 1 <= len(done) < 6
     assert subprocess.run(cmd, capture_output=True).returncode == 0
     assert len(list(cdir.glob("run*.npz"))) == 6 and (cdir / "summary.json").exists()
+
+
+def test_the_pool_bundles_the_runs_of_a_seed_that_share_their_strip_theory_longest_first(tmp_path):
+    """Cases 1 and 7 differ only in Hs (their runs draw the same frequencies: one RAO call a seed),
+    case 9 in its heading: the pool's jobs are bundled by seed over 1 and 7, the level runs with
+    run 0 (the same seed), every job once, the bundles of most simulated hours first."""
+    from visor_mj.campaign.plan import plan_case
+    from visor_mj.campaign.pool import _jobs
+    from visor_mj.sim.inputs import shipped_hull_raos
+
+    cases = campaign.resolve_cases(["1", "7", "9"])
+    plans = [plan_case(s, tmp_path, 0.05, 3, ensemble=2) for s in cases]
+    bundles = _jobs(plans)
+    jobs = [j for b in bundles for j in b]
+    want = [(k, ci, i) for ci, p in enumerate(plans)
+            for k, n in (("run", len(p.todo)), ("member", len(p.members.todo)), ("levels", 1)) for i in range(n)]
+    assert sorted(jobs) == sorted(want) and len(jobs) == len(want)
+    sets = [set(b) for b in bundles]
+    assert {("run", 0, 0), ("run", 1, 0), ("levels", 0, 0), ("levels", 1, 0)} in sets
+    assert {("run", 0, 2), ("run", 1, 2)} in sets and {("run", 2, 2)} in sets
+    assert {("member", 0, 1), ("member", 1, 1)} in sets
+    hours = [sum((plans[ci].levels if k == "levels" else plans[ci].scenario).run.hours for k, ci, _ in b)
+             for b in bundles]
+    assert hours == sorted(hours, reverse=True)
+    # one bundle, one call of the strip theory: the runs of a bundle ask for the same RAOs
+    s0, s1 = (Simulator.from_scenario(plans[c].scenario) for c in (0, 1))
+    shipped_hull_raos.cache_clear()
+    for sim in (s0, s1):
+        sim._transfer(sim.components(2).omega)
+    assert shipped_hull_raos.cache_info().misses == 1 and shipped_hull_raos.cache_info().hits == 1
