@@ -242,6 +242,57 @@ def test_a_refilled_app1_figure_draws_the_bytes_of_a_new_one(two_cases):
     assert plt.get_fignums() == []                       # the replaced figure was closed
 
 
+def _peak_runs(seed, n_runs, scale, troughs=True):
+    """Per-encounter records of ``n_runs`` runs: Rayleigh crests, F_Z and opening moment of size ``scale``."""
+    rng = np.random.default_rng(seed)
+    runs = []
+    for r in range(n_runs):
+        n = 3000 + 50 * r
+        peaks = {"eta_m": rng.rayleigh(1.0, n), "fz_kN": scale * rng.gumbel(1.0, 0.4, n),
+                 "opening_moment_kNm": 3 * scale * rng.gumbel(1.0, 0.5, n)}
+        runs.append({"peaks": peaks, "minima": {"eta_m": -rng.rayleigh(1.0, n)} if troughs else {}, "run": r})
+    return runs
+
+
+def test_refilled_app2_and_exceedance_figures_draw_the_bytes_of_new_ones(two_cases):
+    """An App. 2 or exceedance figure drawn into the emptied axes of the one before (plots._emptied:
+    its axes and ticks kept) is byte for byte the figure made new, after figures of other limits,
+    other numbers of runs and cases, with and without troughs and level distributions."""
+    from visor_mj.campaign import plots
+    from visor_mj.fileio import figure_bytes
+
+    plt = plots._pyplot()
+    spec = two_cases[0]
+    levels = {"fz_kN": {"edges": np.linspace(-600, 2000, 41), "counts": np.arange(40) ** 2, "hours": 1.0}}
+    no_eta = [dict(r, peaks={k: v for k, v in r["peaks"].items() if k != "eta_m"}) for r in _peak_runs(5, 2, 80.0)]
+    app2 = [(_peak_runs(1, 6, 900.0), levels), (_peak_runs(2, 3, 40.0, troughs=False), None),
+            (no_eta, levels), (_peak_runs(3, 6, 7000.0), levels), (_peak_runs(4, 2, 300.0), None)]
+    groups = [[two_cases[0]], two_cases, [two_cases[1]]]
+    exceed = [{s.name: _peak_runs(10 + i + j, 3 + j, 500.0 * (i + 1)) for j, s in enumerate(g)}
+              for i, g in enumerate(groups)]
+
+    def drawn(make):
+        fresh, refilled, fig = [], [], None
+        for args in make:
+            new = args(None)
+            fresh.append(figure_bytes(new))
+            plt.close(new)
+        try:
+            for args in make:
+                fig = args(fig)
+                refilled.append(figure_bytes(fig))
+        finally:
+            plt.close(fig)
+        return fresh, refilled
+
+    fresh, refilled = drawn([lambda f, r=r, lv=lv: plots.plot_distributions(plt, r, spec, lv, f) for r, lv in app2])
+    assert refilled == fresh and len(set(fresh)) == len(fresh)
+    fresh, refilled = drawn([lambda f, g=g, r=r: plots._exceedance_figure(plt, "5.4", g, r, f)
+                             for g, r in zip(groups, exceed)])
+    assert refilled == fresh and len(set(fresh)) == len(fresh)
+    assert plt.get_fignums() == []
+
+
 def test_highest_window_of_lazily_opened_windows_is_that_of_the_loaded_ones(tmp_path, two_cases):
     """The App. 1 figures open the windows files lazily and read F_Z, then the drawn series of one
     window (``names``): the same run, window and values as from the files read whole; of equal

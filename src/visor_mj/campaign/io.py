@@ -96,14 +96,19 @@ def save_run(path: Path, res, config: dict) -> dict:
     return {"peaks": peaks, "minima": minima, **info}
 
 
-def load_run(path: Path) -> dict | None:
+def load_run(path: Path, channels=None) -> dict | None:
     """``{"peaks", "minima", "config", "duration_s", "events", "metadata"}`` of a run file, or None
-    if it cannot be read (an older format or a damaged file: the run is simulated again)."""
+    if it cannot be read (an older format or a damaged file: the run is simulated again).
+    ``channels``: only the maxima and minima of these channels (those the file has), the others
+    not read (a figure needs two or three of the 33: a twelfth of the time); None: all."""
+    def wanted(k, prefix):
+        return k.startswith(prefix) and (channels is None or k[len(prefix):] in channels)
+
     try:
         with np.load(path) as z:
             info = json.loads(bytes(z["info_json"]).decode())
-            peaks = {k[5:]: z[k] for k in z.files if k.startswith("max__")}
-            minima = {k[5:]: z[k] for k in z.files if k.startswith("min__")}
+            peaks = {k[5:]: z[k] for k in z.files if wanted(k, "max__")}
+            minima = {k[5:]: z[k] for k in z.files if wanted(k, "min__")}
     except Exception:
         return None
     return {"peaks": peaks, "minima": minima, **info}
@@ -113,11 +118,12 @@ def _run_index(path: Path, prefix: str) -> int:
     return int(path.stem[len(prefix):])
 
 
-def load_case_runs(out: Path, spec: CaseSpec) -> list[dict]:
+def load_case_runs(out: Path, spec: CaseSpec, channels=None) -> list[dict]:
     """The saved runs of a case (per-encounter maxima/minima and info; ``run``: the 0-based index
-    of the file ``run<r>.npz``, the index of the scenario's seeds)."""
+    of the file ``run<r>.npz``, the index of the scenario's seeds; ``channels``: only these, as in
+    :func:`load_run`)."""
     files = sorted(case_dir(out, spec).glob("run*.npz"), key=lambda p: _run_index(p, "run"))
-    loaded = ((_run_index(p, "run"), load_run(p)) for p in files)
+    loaded = ((_run_index(p, "run"), load_run(p, channels)) for p in files)
     return [dict(d, run=r) for r, d in loaded if d]
 
 

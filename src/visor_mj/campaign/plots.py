@@ -56,14 +56,47 @@ def _png(plt, fig) -> bytes | None:
         plt.close(fig)
 
 
-def _exceedance_figure(plt, fig_no: str, members: list[CaseSpec], runs_of: dict):
-    """Figs. 5.4-5.8: exceedance of F_Z and of the opening moment for the cases of one figure group."""
-    fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
+#: The last figure of each kind that this process drew ("app1", "app2", "exceedance"): the next
+#: figure of its kind is drawn into it (:func:`_emptied`, :func:`_time_history_figure`), its axes
+#: and ticks not made again. :func:`write_figures` closes them when it is done.
+_KEPT: dict = {}
+
+
+def _kept_png(plt, kind: str, fig) -> bytes | None:
+    """The PNG file of ``fig`` as bytes (None when it is None); ``fig`` is kept as the figure of
+    ``kind`` for the next one (:data:`_KEPT`), the one kept before closed if it is another."""
+    old = _KEPT.pop(kind, None)
+    if old is not None and old is not fig:
+        plt.close(old)
+    if fig is None:
+        return None
+    _KEPT[kind] = fig
+    return figure_bytes(fig, "png")
+
+
+def _close_kept(plt) -> None:
+    """Close the figures kept by :func:`_kept_png`."""
+    while _KEPT:
+        plt.close(_KEPT.popitem()[1])
+
+
+#: The channels of the runs that an exceedance figure and an App. 2 figure read (the others are not loaded).
+_EXCEEDANCE_CHANNELS = ("fz_kN", "opening_moment_kNm")
+_APP2_CHANNELS = ("eta_m", "fz_kN")
+
+
+def _exceedance_figure(plt, fig_no: str, members: list[CaseSpec], runs_of: dict, fig=None):
+    """Figs. 5.4-5.8: exceedance of F_Z and of the opening moment for the cases of one figure group
+    (``fig``: one made before, drawn into anew, :func:`_emptied`)."""
+    if fig is None:
+        fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
+    else:
+        axs = _emptied(fig)
     for s in members:
         rr = runs_of[s.name]
         if not rr:
             continue
-        for ax, ch, unit in ((axs[0], "fz_kN", "kN"), (axs[1], "opening_moment_kNm", "kNm")):
+        for ax, ch, unit in zip(axs, _EXCEEDANCE_CHANNELS, ("kN", "kNm")):
             if ch in rr[0]["peaks"]:
                 plot_exceedance(ax, np.concatenate([d["peaks"][ch] for d in rr]),
                                 s.label, unit=unit)
@@ -104,36 +137,32 @@ def _draw(plt, job, specs: dict, rows: list[dict], out: Path):
     path, kind, key = job
     if kind == "exceedance":
         members = [s for s in specs.values() if s.figure == key]
-        runs_of = {s.name: load_case_runs(out, s) for s in members}
-        yield path, _png(plt, _exceedance_figure(plt, key, members, runs_of))
+        runs_of = {s.name: load_case_runs(out, s, _EXCEEDANCE_CHANNELS) for s in members}
+        yield path, _kept_png(plt, kind, _exceedance_figure(plt, key, members, runs_of, _KEPT.get(kind)))
         return
     if kind == "trends":
         yield path, _png(plt, plot_trends(plt, rows))
         return
     s = specs[key]
     if kind == "app2":
-        runs = load_case_runs(out, s)
-        yield path, _png(plt, plot_distributions(plt, runs, s, load_case_levels(out, s)) if runs else None)
+        runs = load_case_runs(out, s, _APP2_CHANNELS)
+        fig = plot_distributions(plt, runs, s, load_case_levels(out, s), _KEPT.get(kind)) if runs else None
+        yield path, _kept_png(plt, kind, fig) if runs else None
         return
     with open_case_windows(out, s) as wins:   # of each run's file: F_Z, then its highest window's series
         per_run = _highest_per_run(wins)
         if not per_run:
             return
         best = max(per_run, key=lambda h: h[3])
-        fig = _window_figure(plt, best, s)
-        try:
-            png = figure_bytes(fig, "png")
-            yield path, png
-            # VALC106 §4: "the highest positive load peak in every six hours long simulation has been
-            # analysed more closely": one App. 1 figure per run as well. The case's figure is that of
-            # its highest run (the same window and title): the same bytes, drawn once. The others
-            # refill that figure (the same pixels as a new one, :func:`_time_history_figure`).
-            for h in per_run if len(wins) > 1 else ():
-                if h is not best:
-                    fig = _window_figure(plt, h, s, fig)
-                yield out / f"app1_{s.name}_run{h[0]}.png", png if h is best else figure_bytes(fig, "png")
-        finally:
-            plt.close(fig)
+        png = _kept_png(plt, kind, _window_figure(plt, best, s, _KEPT.get(kind)))
+        yield path, png
+        # VALC106 §4: "the highest positive load peak in every six hours long simulation has been
+        # analysed more closely": one App. 1 figure per run as well. The case's figure is that of
+        # its highest run (the same window and title): the same bytes, drawn once. The others
+        # refill that figure (the same pixels as a new one, :func:`_time_history_figure`).
+        for h in per_run if len(wins) > 1 else ():
+            yield (out / f"app1_{s.name}_run{h[0]}.png",
+                   png if h is best else _kept_png(plt, kind, _window_figure(plt, h, s, _KEPT.get(kind))))
 
 
 #: What the forked figure workers inherit (see write_figures).
@@ -179,6 +208,8 @@ def write_figures(cases: Sequence[CaseSpec], rows: list[dict], out: Path, worker
             done = [_draw_and_save(i) for i in range(n)]
     finally:
         _FORKED.clear()
+        if _KEPT:
+            _close_kept(_pyplot())
     return [p for w in done for p in w]
 
 
@@ -270,7 +301,6 @@ def _time_history_figure(plt, run: int, d: dict, spec: CaseSpec, fig=None):
     limits, title and layout are made anew from the matplotlib defaults, so that it draws the
     pixels that a new figure would (a test compares the bytes) in four fifths of the time: the
     axes and their ticks are not made again."""
-    import matplotlib
 
     t = d["time_s"]
     i = int(np.nanargmax(d["fz_kN"]))
@@ -298,9 +328,7 @@ def _time_history_figure(plt, run: int, d: dict, spec: CaseSpec, fig=None):
                 ln.set_data(t, y)
             ax.relim()
             ax.autoscale_view(scalex=False)
-        rc = matplotlib.rcParams
-        fig.subplots_adjust(**{k: rc[f"figure.subplot.{k}"] for k in ("left", "right", "bottom", "top",
-                                                                       "wspace", "hspace")})
+        _default_subplot_params(fig)
     a1.set_xlim(t[i] - 8, t[i] + 6)
     fig.suptitle(f"{spec.label}\nhighest F_Z = {d['fz_kN'][i]:,.0f} kN (run {run}, "
                  f"t = {t[i]:.2f} s), VALC106 App. 1 style", fontsize=10)
@@ -308,10 +336,48 @@ def _time_history_figure(plt, run: int, d: dict, spec: CaseSpec, fig=None):
     return fig
 
 
-def plot_distributions(plt, runs: list[dict], spec: CaseSpec, levels: dict | None = None):
+def _emptied(fig):
+    """The axes of ``fig`` as a new figure's: its lines, patches, texts and legends removed, linear
+    scales, the limits (0, 1) autoscaled, no data limits, no labels, the colour cycle and the
+    subplot parameters of matplotlib's defaults. The axes and their ticks are kept (making them
+    is most of the time of a figure of log axes: its minor ticks); what is drawn into them then
+    gives the pixels of a new figure (a test compares the bytes)."""
+    for ax in fig.axes:
+        for a in [*ax.lines, *ax.patches, *ax.collections, *ax.texts]:
+            a.remove()
+        if ax.get_legend() is not None:
+            ax.get_legend().remove()
+        ax.set_xscale("linear")
+        ax.set_yscale("linear")
+        ax.set_prop_cycle(None)
+        ax.relim()
+        ax.set(xlim=(0.0, 1.0), ylim=(0.0, 1.0))        # a new axes' limits (they stay if no data comes)
+        ax.set_autoscale_on(True)
+        ax.set(xlabel="", ylabel="", title="")
+    _default_subplot_params(fig)
+    return fig.axes
+
+
+def _default_subplot_params(fig) -> None:
+    """The subplot parameters of a new figure (matplotlib's rc defaults) on ``fig``, which
+    :func:`~visor_mj.fileio.tight_layout` then starts from as it does for a new one."""
+    import matplotlib
+
+    rc = matplotlib.rcParams
+    keys = ("left", "right", "bottom", "top", "wspace", "hspace")
+    fig.subplots_adjust(**{k: rc[f"figure.subplot.{k}"] for k in keys})
+
+
+def plot_distributions(plt, runs: list[dict], spec: CaseSpec, levels: dict | None = None, fig=None):
     """VALC106 App. 2 style: peak distributions (per-encounter maxima) of the wave crest and
-    F_Z, with crests and troughs against Rayleigh; level distributions when the runs carry them."""
-    fig, axs = plt.subplots(1, 3, figsize=(13, 4))
+    F_Z, with crests and troughs against Rayleigh; level distributions when the runs carry them.
+
+    ``fig``: an App. 2 figure made before, drawn into anew (:func:`_emptied`; the figure returned),
+    the same pixels as a new figure in about half the time."""
+    if fig is None:
+        fig, axs = plt.subplots(1, 3, figsize=(13, 4))
+    else:
+        axs = _emptied(fig)
     pk = {k: np.concatenate([d["peaks"][k] for d in runs]) for k in runs[0]["peaks"]}
     mn = {k: np.concatenate([d["minima"][k] for d in runs if k in d.get("minima", {})])
           for k in runs[0].get("minima", {})}
