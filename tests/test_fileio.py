@@ -203,7 +203,7 @@ def test_figures_drawn_by_the_shared_renderer_are_the_bytes_of_their_own_rendere
         fileio.tight_layout(fig)
         return vars(fig.subplotpars).copy(), fileio.figure_bytes(fig)
 
-    vars(fileio._RENDERERS).pop("by_key", None)      # this thread's renderers: none yet
+    fileio._drop_renderers()                           # this thread's renderers: none yet
     figs = []
     try:
         for scale in (1.0, 2.0, 3.0):
@@ -219,3 +219,65 @@ def test_figures_drawn_by_the_shared_renderer_are_the_bytes_of_their_own_rendere
     finally:
         for fig in figs:
             plt.close(fig)
+
+
+def test_a_signal_during_a_held_write_runs_its_handler_when_the_write_is_done():
+    """fileio._signals_held (around every NetCDF write): a SIGTERM sent to the process while a
+    write goes on, from another thread (so that the kernel may deliver it to any thread), runs its
+    Python handler only when the block is left, once, and the handler in place before is back."""
+    import signal
+    import threading
+    import time
+
+    ran = []
+
+    class Stop(Exception):
+        pass
+
+    def handler(signum, frame):
+        ran.append(time.monotonic())
+        raise Stop
+
+    old = signal.signal(signal.SIGTERM, handler)
+    try:
+        with pytest.raises(Stop):
+            with fileio._signals_held():
+                sender = threading.Thread(target=lambda: [os.kill(os.getpid(), signal.SIGTERM) for _ in range(3)])
+                sender.start()
+                sender.join()
+                t_end = time.monotonic() + 0.2
+                while time.monotonic() < t_end:     # Python work, where a pending handler would run
+                    sum(range(100))
+                left = time.monotonic()
+        assert len(ran) == 1 and ran[0] >= left
+        assert signal.getsignal(signal.SIGTERM) is handler
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
+
+def _shared_renderers_here():
+    return len(vars(fileio._RENDERERS).get("by_key", {}))
+
+
+def test_a_forked_process_makes_its_own_renderers():
+    """matplotlib's fonts cannot be used across a fork (forked figure workers drew garbled glyphs
+    or failed in FreeType with the renderers, and their parsed mathtext, of the process they were
+    forked from): a forked child starts with no shared renderer, its parent keeps its own."""
+    import multiprocessing as mp
+
+    import matplotlib
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    fileio._drop_renderers()
+    fig, ax = plt.subplots(figsize=(3, 2))
+    ax.semilogy([1, 2], [1e-3, 1.0])
+    try:
+        fileio.tight_layout(fig)
+        fileio.figure_bytes(fig)
+    finally:
+        plt.close(fig)
+    assert _shared_renderers_here() == 2
+    with mp.get_context("fork").Pool(1) as pool:
+        assert pool.apply(_shared_renderers_here) == 0
+    assert _shared_renderers_here() == 2

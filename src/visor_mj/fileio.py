@@ -104,6 +104,18 @@ _RENDERERS = threading.local()
 _RENDERERS_MAX = 8
 
 
+def _drop_renderers() -> None:
+    """Forget this thread's shared renderers. A forked process does (``os.register_at_fork``):
+    matplotlib's fonts cannot be used across a fork (two processes would read one font file through
+    one file offset, and draw garbled glyphs or fail; matplotlib empties its own font cache in the
+    child), and a renderer keeps the fonts of the mathtext it has parsed."""
+    vars(_RENDERERS).clear()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_drop_renderers)
+
+
 @contextmanager
 def _shared_renderer(fig):
     """``fig`` measured and drawn, inside the context, by the Agg renderer of its size and dpi that
@@ -119,7 +131,8 @@ def _shared_renderer(fig):
     from matplotlib.backends.backend_agg import FigureCanvasAgg, RendererAgg
 
     canvas = fig.canvas
-    if getattr(type(canvas), "get_renderer", None) is not FigureCanvasAgg.get_renderer or "get_renderer" in vars(canvas):
+    plain_agg = getattr(type(canvas), "get_renderer", None) is FigureCanvasAgg.get_renderer
+    if not plain_agg or "get_renderer" in vars(canvas):
         yield
         return
     pool = vars(_RENDERERS).setdefault("by_key", {})
@@ -179,20 +192,32 @@ def _by_first_engine(write):
 
 @contextmanager
 def _signals_held():
-    """SIGINT and SIGTERM held back while a C library writes a file (in the main thread; elsewhere
-    nothing to do: Python runs its handlers there). netCDF4 and HDF5 cut in the middle of a write by
-    the exception of a signal handler can hang (a campaign worker told to stop did, until it was
-    killed, leaving its partial temporary file): the signal is delivered when the write is done."""
+    """SIGINT and SIGTERM held back while a C library writes a file: their Python handlers run
+    when the write is done, in the order the signals came (in the main thread, where Python runs
+    them; elsewhere nothing to do). netCDF4 and HDF5 cut in the middle of a write by the exception
+    of a handler can hang (a campaign worker told to stop did, until it was killed, leaving its
+    partial temporary file). The handlers are swapped for one that notes the signal, rather than
+    the signals blocked: a signal sent to the process may be delivered to any of its threads (an
+    OpenBLAS thread, say), where a mask of this thread does not hold it, and Python would still run
+    the handler in this thread at once."""
     import signal
 
-    if threading.current_thread() is not threading.main_thread() or not hasattr(signal, "pthread_sigmask"):
+    if threading.current_thread() is not threading.main_thread():
         yield
         return
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    came: list = []
+    held = {}
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        handler = signal.getsignal(sig)
+        if callable(handler):                      # a Python handler (not SIG_IGN, SIG_DFL or C's)
+            held[sig] = signal.signal(sig, lambda signum, frame: came.append(signum))
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        for sig, handler in held.items():
+            signal.signal(sig, handler)
+        for sig in dict.fromkeys(came):            # each once, as it came: its handler runs now
+            signal.raise_signal(sig)
 
 
 def netcdf_bytes(ds) -> bytes:
