@@ -53,7 +53,7 @@ def test_member_scenario_lays_the_members_seeds_end_to_end():
 
 
 @pytest.mark.slow
-def test_a_member_equals_its_seeds_run_as_a_case_and_resumes(tmp_path):
+def test_a_member_equals_its_seeds_run_as_a_case_and_resumes(tmp_path, capsys):
     """Member 1 of ``--ensemble 2`` has the levels of the case run on member 1's seeds; a second
     call resumes every member run; a later run without --ensemble writes the old tables."""
     from visor_mj.cli import main
@@ -61,6 +61,7 @@ def test_a_member_equals_its_seeds_run_as_a_case_and_resumes(tmp_path):
     spec = campaign.resolve_cases(["1"])[0]
     args = ["--hours-per-run", "0.1", "--runs", "2", "--quiet", "--no-figures", "--workers", "1"]
     assert main(["reproduce", "--cases", "1", "--out", str(tmp_path / "plain")] + args) == 0
+    assert "table_4_2.md (" in capsys.readouterr().err          # --no-figures: no "and figures"
     plain = {f: (tmp_path / "plain" / f).read_bytes() for f in ("table_5_1.csv", "table_5_1.md")}
     out = tmp_path / "ens"
     assert main(["reproduce", "--cases", "1", "--out", str(out), "--ensemble", "2"] + args) == 0

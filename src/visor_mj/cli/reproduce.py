@@ -82,6 +82,6 @@ def main(args) -> int:
             s3, s4 = e["p1e-3_spread"], e["p1e-4_spread"]
             print(f"{'  5-95 % over ' + str(r['ensemble']['members']) + ' seed sets':28s} "
                   f"{'':8s} {{{s3[0]:5.0f},{s3[1]:5.0f}}} {'':8s} {{{s4[0]:5.0f},{s4[1]:5.0f}}}")
-    print(f"wrote {args.out}/table_5_1.md, table_4_2.md and figures "
-          f"({doc['wall_s']:.1f} s wall)", file=sys.stderr)
+    wrote = "table_5_1.md and table_4_2.md" if args.no_figures else "table_5_1.md, table_4_2.md and figures"
+    print(f"wrote {args.out}/{wrote} ({doc['wall_s']:.1f} s wall)", file=sys.stderr)
     return 0
