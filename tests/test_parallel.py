@@ -110,6 +110,7 @@ _FIRST_DATASET = textwrap.dedent("""
         import xarray as xr
         before = set(sys.modules)
         xr.Dataset({"fz_kN": ("sample", np.arange(3.0))})
+        xr.Dataset({"fz_kN": ("window", np.arange(3.0))}, coords={"window": np.arange(3)})   # an index
         xr.backends.list_engines()
         return sorted(set(sys.modules) - before)
 
@@ -120,9 +121,10 @@ _FIRST_DATASET = textwrap.dedent("""
 
 
 def test_forked_workers_inherit_xarrays_first_use_work():
-    """xarray imports its optional array modules (dask.array: about 0.5 s) at its first Dataset
-    and lists its backends at its first file; fork_pool does both before it forks, so that a
-    worker's first Dataset imports nothing."""
+    """xarray imports its optional array modules (dask.array: about 0.5 s) at its first Dataset,
+    pint at its first index coordinate (0.13 s: a run's windows have one) and lists its backends at
+    its first file; fork_pool does all before it forks, so that a worker's first Dataset imports
+    nothing."""
     out = subprocess.run([sys.executable, "-c", _FIRST_DATASET], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split()[0] == "0", out.stdout

@@ -100,12 +100,13 @@ def _worker_init():                         # pragma: no cover - runs in a worke
 def warm_xarray() -> None:
     """Do in this process what xarray does lazily on first use: its import, the import of the
     optional array modules it looks for when it makes its first variable (dask.array among them:
-    0.3-0.6 s on the development machine) and the listing of its I/O backends. Worker processes
-    forked afterwards inherit them; without this, each worker did them at its first run or file."""
+    0.3-0.6 s on the development machine) and its first index coordinate (pint: 0.13 s), and the
+    listing of its I/O backends. Worker processes forked afterwards inherit them; without this,
+    each worker did them at its first run (a run's windows have an index) or file."""
     import numpy as np
     import xarray as xr
 
-    xr.Dataset({"x": ("t", np.zeros(1))})
+    xr.Dataset({"x": ("t", np.zeros(1))}, coords={"t": np.arange(1)})
     xr.backends.list_engines()
 
 
