@@ -76,8 +76,8 @@ def _rao_key(scenario, r: int) -> tuple:
     (each call is cached on its own arguments)."""
     sh, sea = scenario.ship, scenario.sea
     ship = (sh.speed_kn, sh.heading_deg, sh.strip_formulation, sh.sections, sh.unified, sh.swell_up)
-    others = tuple((f, getattr(sea, f)) for f in sea.__dataclass_fields__ if f not in ("hs", "seeds"))
-    return ship, others, scenario.seed(r)
+    others = repr([(f, getattr(sea, f)) for f in sea.__dataclass_fields__ if f not in ("hs", "seeds")])
+    return repr(ship), others, scenario.seed(r)                # (as text: a field may be a list)
 
 
 def _jobs(plans: Sequence[CasePlan]) -> list[list[tuple[str, int, int]]]:
