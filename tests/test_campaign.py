@@ -214,9 +214,9 @@ def _app1_window(seed, scale, channels=None):
 
 
 def test_a_refilled_app1_figure_draws_the_bytes_of_a_new_one(two_cases):
-    """The per-run App. 1 figures of a case refill one figure (new lines' data, limits, title, layout
-    from the defaults): each PNG is byte for byte that of a figure made new for its window, also
-    after a window of other limits, and with other series (then a new figure is made)."""
+    """The per-run App. 1 figures of a case refill one figure (its emptied axes drawn into anew,
+    plots._emptied): each PNG is byte for byte that of a figure made new for its window, also
+    after a window of other limits, and with other series."""
     from visor_mj.campaign import plots
     from visor_mj.fileio import figure_bytes
 
@@ -239,7 +239,7 @@ def test_a_refilled_app1_figure_draws_the_bytes_of_a_new_one(two_cases):
     finally:
         plt.close(fig)
     assert len(set(fresh)) == len(fresh)                 # five different figures
-    assert plt.get_fignums() == []                       # the replaced figure was closed
+    assert plt.get_fignums() == []                       # no figure left open
 
 
 def _peak_runs(seed, n_runs, scale, troughs=True):

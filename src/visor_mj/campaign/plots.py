@@ -57,8 +57,8 @@ def _png(plt, fig) -> bytes | None:
 
 
 #: The last figure of each kind that this process drew ("app1", "app2", "exceedance"): the next
-#: figure of its kind is drawn into it (:func:`_emptied`, :func:`_time_history_figure`), its axes
-#: and ticks not made again. :func:`write_figures` closes them when it is done.
+#: figure of its kind is drawn into it (:func:`_emptied`), its axes and ticks not made again.
+#: :func:`write_figures` closes them when it is done.
 _KEPT: dict = {}
 
 
@@ -296,39 +296,25 @@ def _app1_series(d: dict) -> tuple[list, list]:
 def _time_history_figure(plt, run: int, d: dict, spec: CaseSpec, fig=None):
     """The App. 1 figure of the window series ``d`` of run ``run`` (:func:`plot_time_history`).
 
-    ``fig``: an App. 1 figure made before, to be refilled (the figure returned; with other series
-    than its own it is closed and a new one made). Its lines are given the new data, and its
-    limits, title and layout are made anew from the matplotlib defaults, so that it draws the
-    pixels that a new figure would (a test compares the bytes) in four fifths of the time: the
-    axes and their ticks are not made again."""
-
+    ``fig``: an App. 1 figure made before, drawn into anew (:func:`_emptied`; the figure
+    returned): the pixels of a new figure (a test compares the bytes), its axes and ticks not
+    made again."""
     t = d["time_s"]
     i = int(np.nanargmax(d["fz_kN"]))
-    panels = _app1_series(d)
-    if fig is not None and ([[ln.get_label() for ln in ax.get_lines()[:-1]] for ax in fig.axes]
-                            != [[lab for _, lab, _ in p] for p in panels]):
-        plt.close(fig)                              # (each panel: its series, then the zero line)
-        fig = None
     if fig is None:
         fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
-        for ax, series in zip((a1, a2), panels):
-            for y, lab, kw in series:
-                ax.plot(t, y, label=lab, **kw)
-        a1.axhline(0, color="0.5", lw=0.6)
-        a1.set_ylabel("[m]")
-        a1.legend(fontsize=8, loc="upper left")
-        a2.axhline(0, color="0.5", lw=0.6)
-        a2.set_ylabel("vertical force [kN]")
-        a2.set_xlabel("time [s]")
-        a2.legend(fontsize=7, loc="upper left")
     else:
-        a1, a2 = fig.axes
-        for ax, series in zip((a1, a2), panels):
-            for ln, (y, _, _) in zip(ax.get_lines(), series):
-                ln.set_data(t, y)
-            ax.relim()
-            ax.autoscale_view(scalex=False)
-        _default_subplot_params(fig)
+        a1, a2 = _emptied(fig)
+    for ax, series in zip((a1, a2), _app1_series(d)):
+        for y, lab, kw in series:
+            ax.plot(t, y, label=lab, **kw)
+    a1.axhline(0, color="0.5", lw=0.6)
+    a1.set_ylabel("[m]")
+    a1.legend(fontsize=8, loc="upper left")
+    a2.axhline(0, color="0.5", lw=0.6)
+    a2.set_ylabel("vertical force [kN]")
+    a2.set_xlabel("time [s]")
+    a2.legend(fontsize=7, loc="upper left")
     a1.set_xlim(t[i] - 8, t[i] + 6)
     fig.suptitle(f"{spec.label}\nhighest F_Z = {d['fz_kN'][i]:,.0f} kN (run {run}, "
                  f"t = {t[i]:.2f} s), VALC106 App. 1 style", fontsize=10)
