@@ -128,3 +128,43 @@ def test_forked_workers_inherit_xarrays_first_use_work():
     out = subprocess.run([sys.executable, "-c", _FIRST_DATASET], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split()[0] == "0", out.stdout
+
+
+_WORKER_THREADS = textwrap.dedent("""
+    import os
+    import numpy as np
+    import scipy.linalg
+    from threadpoolctl import threadpool_limits
+    from visor_mj.parallel import fork_pool, single_blas_thread
+
+    a, b = np.random.default_rng(0).random((600, 40)), np.random.default_rng(1).random((40, 60))
+
+    def threads_after_a_run(_):
+        with single_blas_thread():                        # as Simulator.run does
+            a @ b
+            scipy.linalg.blas.dgemm(1.0, a, b)
+        return len(os.listdir("/proc/self/task"))
+
+    with threadpool_limits(limits=2, user_api="blas"):    # OpenBLAS with its thread pool running
+        a @ b
+        scipy.linalg.blas.dgemm(1.0, a, b)
+        with fork_pool(1) as pool:
+            print(pool.map(threads_after_a_run, [0, 1]))
+""")
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="counts the threads in /proc")
+def test_forked_workers_start_no_blas_threads():
+    """A worker's run holds one BLAS thread. Had the worker set that limit itself, OpenBLAS would
+    have started its thread pool anew in the child (one for numpy's library and one for scipy's),
+    and those threads spin for about 0.1 s on the cores the other workers need; fork_pool forks
+    its workers with the limit already held, so a worker stays one thread."""
+    import numpy  # noqa: F401
+    import scipy.linalg  # noqa: F401
+    from threadpoolctl import threadpool_info
+
+    if not [i for i in threadpool_info() if i["internal_api"] == "openblas"]:
+        pytest.skip("the BLAS is not OpenBLAS")
+    out = subprocess.run([sys.executable, "-c", _WORKER_THREADS], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[1, 1]", out.stdout

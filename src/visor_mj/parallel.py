@@ -123,12 +123,21 @@ def fork_pool(processes: int):
     the worker wakes, and the lock is never released), so the signal is repeated until the pool is
     down, and a worker still alive after :data:`TERMINATE_GRACE_S` is killed. A worker that died of
     the Ctrl-C itself would be replaced by the pool while it is being stopped, which can hang it.
-    xarray's first-use work is done before the fork (:func:`warm_xarray`)."""
+    xarray's first-use work is done before the fork (:func:`warm_xarray`).
+
+    The workers are forked inside :func:`single_blas_thread`, so they start with one BLAS thread
+    and the limit already held: their own :func:`single_blas_thread` bodies nest in it and never
+    call threadpoolctl. A forked child that sets a BLAS thread count itself makes OpenBLAS start
+    its thread pool anew (its re-initialisation after a fork), one pool per OpenBLAS library
+    (numpy's and scipy's), and those threads spin for about 0.1 s before they sleep: on the
+    2-core development machine each worker's first run took 0.15 s more CPU than its others
+    (``tests/test_parallel.py`` checks that a worker stays one thread)."""
     import multiprocessing as mp
 
     warm_xarray()
     before = set(mp.active_children())
-    pool = mp.get_context("fork").Pool(processes, initializer=_worker_init)
+    with single_blas_thread():
+        pool = mp.get_context("fork").Pool(processes, initializer=_worker_init)
     workers = [p.pid for p in mp.active_children() if p not in before]
     try:
         yield pool

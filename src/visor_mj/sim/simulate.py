@@ -151,11 +151,13 @@ class Simulator(Plant):
 
     def warm_up(self):
         """Do the one-time lazy work of a first run now (load the hull offsets for the RAOs, import
-        xarray and do its first-use work for the windows: :func:`visor_mj.parallel.warm_xarray`),
+        xarray and do its first-use work for the windows: :func:`visor_mj.parallel.warm_xarray`,
+        read the package versions that each run records: :func:`visor_mj.provenance.versions`),
         so that worker processes forked or threads started afterwards inherit it."""
         from ..parallel import warm_xarray
 
         warm_xarray()
+        versions()
         self._transfer(np.array([0.6]))
         return self
 
