@@ -130,8 +130,9 @@ def fork_pool(processes: int):
     call threadpoolctl. A forked child that sets a BLAS thread count itself makes OpenBLAS start
     its thread pool anew (its re-initialisation after a fork), one pool per OpenBLAS library
     (numpy's and scipy's), and those threads spin for about 0.1 s before they sleep: on the
-    2-core development machine each worker's first run took 0.15 s more CPU than its others
-    (``tests/test_parallel.py`` checks that a worker stays one thread)."""
+    2-core development machine a pool of 2 workers that each ran one such body took 0.28-0.30 s
+    of CPU, against 0.017 s now (``tests/test_parallel.py`` checks that a worker stays one
+    thread)."""
     import multiprocessing as mp
 
     warm_xarray()
