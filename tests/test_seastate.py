@@ -187,7 +187,7 @@ def test_encounter_frequency_direction():
 def test_same_seed_bit_identical_and_linear_in_hs():
     a = ss.draw_components("jonswap", 4.0, 8.0, seed=42)
     b = ss.draw_components("jonswap", 4.0, 8.0, seed=42)
-    c = ss.draw_components("jonswap", 8.0, 8.0, seed=42)
+    c = ss.draw_components("jonswap", 2.0, 8.0, seed=42)     # (Hs 8 m at 8 s would be a steep sea)
     assert np.array_equal(a.omega, b.omega) and np.array_equal(a.phase, b.phase) and np.array_equal(a.amp, b.amp)
     assert np.array_equal(a.omega, c.omega) and np.array_equal(a.phase, c.phase)
     t = np.arange(0, 600, 0.05)
@@ -195,9 +195,9 @@ def test_same_seed_bit_identical_and_linear_in_hs():
     eb = ss.wave_kinematics(b, t, 77.14, 0, 7.7, np.pi)[0]
     ec = ss.wave_kinematics(c, t, 77.14, 0, 7.7, np.pi)[0]
     assert np.array_equal(ea, eb)
-    # doubling Hs doubles every sample exactly (amplitudes scale by an exact power of two)
-    assert np.array_equal(ec, 2.0 * ea)
-    np.testing.assert_array_equal(a.scaled(8.0).amp, c.amp)
+    # halving Hs halves every sample exactly (amplitudes scale by an exact power of two)
+    assert np.array_equal(ea, 2.0 * ec)
+    np.testing.assert_array_equal(a.scaled(2.0).amp, c.amp)
 
 
 def test_crest_statistics_follow_rayleigh_for_narrow_band_sea():
