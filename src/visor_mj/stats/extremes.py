@@ -171,10 +171,10 @@ def tail_fit_loglinear(peaks, p_tail: float = P_TAIL_DEFAULT, method: str = "mle
         (a, sigma), *_ = np.linalg.lstsq(A, x[: k + 1], rcond=None)
         sigma = float(sigma)
         u = float(a + sigma * -np.log(p_u))                 # the line's value at p_u
+        if not sigma > 0:
+            sigma = 0.0                                     # degenerate (constant) tail, as _mle_sigma
     else:
         raise VisorInputError(f"method must be 'mle' or 'lsq', got {method!r}")
-    if not sigma > 0:
-        sigma = 0.0                                         # degenerate (constant) tail
     return TailFit(u=u, p_u=p_u, sigma=sigma, n=n, k=k, method=method)
 
 
